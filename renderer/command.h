@@ -1,0 +1,31 @@
+// Subcommands of the `sweep` CLI register themselves here, one file each (renderer/cmd_*.cpp,
+// camera/cmd_*.cpp, post/cmd_*.cpp), so a new command touches no other file.
+#pragma once
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace sweep {
+
+// Declares the subcommand's options on `app` and returns the action to run if it is chosen.
+// The action returns the exit code; it throws InputError for bad input (exit 2).
+using CommandSetup = std::function<std::function<int()>(CLI::App& app)>;
+
+struct CommandInfo {
+  std::string name, description;
+  CommandSetup setup;
+};
+
+std::vector<CommandInfo>& command_list();
+
+struct CommandRegistration {
+  CommandRegistration(std::string name, std::string description, CommandSetup setup) {
+    command_list().push_back({std::move(name), std::move(description), std::move(setup)});
+  }
+};
+
+// Quiet flag and output helpers shared by commands.
+bool stdout_is_tty();
+
+}  // namespace sweep

@@ -1,0 +1,60 @@
+// Float images with named channels and header metadata, read and written through OpenImageIO.
+// Every write goes to a temporary file beside the target and is renamed when complete, so a failed
+// or interrupted command never leaves a partial output under the requested name.
+#pragma once
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace sweep {
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::string> channels;  // e.g. {"R","G","B"} or {"Y"}
+  std::vector<float> data;            // interleaved, row-major, top row first
+  // Header attributes: strings, integers and floats become typed EXR attributes; anything else
+  // is stored as its JSON text. Keys are written as given ("sweep:spp", "sweep:camera.A" ...).
+  nlohmann::json metadata = nlohmann::json::object();
+
+  Image() = default;
+  Image(int w, int h, std::vector<std::string> ch)
+      : width(w), height(h), channels(std::move(ch)), data(size_t(w) * h * channels.size(), 0.f) {}
+  int nchannels() const { return int(channels.size()); }
+  float& at(int x, int y, int c) { return data[(size_t(y) * width + x) * channels.size() + c]; }
+  float at(int x, int y, int c) const { return data[(size_t(y) * width + x) * channels.size() + c]; }
+  // Index of a channel by name, or -1. OpenEXR sorts channels, so always look them up by name.
+  int channel_index(const std::string& name) const;
+  // One channel as a plane (width*height floats).
+  std::vector<float> plane(int c) const;
+  void set_plane(int c, const std::vector<float>& p);
+};
+
+enum class PixelType { Float, Half };
+
+// Reads any format OIIO knows (EXR, PNG, JPEG, ...); 8-bit formats are converted to [0,1] floats
+// with no colour transform. Throws InputError naming the file on failure.
+Image read_image(const std::string& path);
+// EXR with the image's channels and metadata, ZIP compression.
+void write_exr(const std::string& path, const Image& img, PixelType type = PixelType::Float);
+// 8-bit sRGB PNG preview of an RGB image: multiplied by 2^exposure, then the sRGB transfer curve,
+// clamped to [0,1] (no other tone curve, so a preview pixel equals the display-referred EXR value).
+void write_png_preview(const std::string& path, const Image& rgb, float exposure = 0.f);
+
+// A temporary path beside `final_path` (same extension, so the format is chosen the same way).
+// commit() renames it onto the final path; destruction without commit removes the temporary.
+class AtomicOutput {
+ public:
+  explicit AtomicOutput(std::string final_path);
+  ~AtomicOutput();
+  AtomicOutput(const AtomicOutput&) = delete;
+  AtomicOutput& operator=(const AtomicOutput&) = delete;
+  const std::string& temp_path() const { return temp_; }
+  void commit();
+
+ private:
+  std::string final_, temp_;
+  bool committed_ = false;
+};
+
+}  // namespace sweep

@@ -1,0 +1,40 @@
+// The `sweep` CLI: every subcommand comes from the command registry (renderer/command.h).
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "renderer/command.h"
+#include "renderer/error.h"
+
+int main(int argc, char** argv) {
+  using namespace sweep;
+  CLI::App app{"Sweep: a spectral path tracer for focus-sweep camera research"};
+  app.set_version_flag("--version", std::string("sweep ") + SWEEP_VERSION);
+  app.require_subcommand(1);
+  auto& list = command_list();
+  std::sort(list.begin(), list.end(), [](auto& a, auto& b) { return a.name < b.name; });
+  std::vector<std::pair<CLI::App*, std::function<int()>>> actions;
+  for (auto& c : list) {
+    CLI::App* sub = app.add_subcommand(c.name, c.description);
+    actions.emplace_back(sub, c.setup(*sub));
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  try {
+    for (auto& [sub, action] : actions)
+      if (sub->parsed()) return action();
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "sweep: error: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sweep: internal error: %s\n", e.what());
+    return kExitInternal;
+  }
+  return kExitInternal;
+}

@@ -1,0 +1,69 @@
+// The low-discrepancy sampler: padded, Owen-scrambled Sobol' (0,2)-sequence points.
+// Every dimension pair draws from the first two Sobol' dimensions under its own random permutation
+// of the sample index and its own nested uniform (Owen) scramble, both hashed from
+// (pixel, dimension, seed). A sample's values are therefore a pure function of
+// (pixel, sample index, dimension, seed): the image does not depend on how pixels are shared out
+// among threads, and no state crosses pixels.
+#pragma once
+#include <cstdint>
+
+#include "renderer/math.h"
+
+namespace sweep {
+
+uint64_t mix_bits(uint64_t v);
+uint64_t hash_combine(uint64_t a, uint64_t b);
+// Burley 2020, "Practical Hash-based Owen Scrambling": a nested uniform scramble of the bits of v.
+uint32_t owen_scramble(uint32_t v, uint32_t seed);
+// Kensler 2013: element i of a pseudo-random permutation of [0, n) chosen by `seed`.
+uint32_t permutation_element(uint32_t i, uint32_t n, uint32_t seed);
+// First two dimensions of the Sobol' sequence as 32-bit fixed point.
+uint32_t sobol_dim0(uint32_t index);
+uint32_t sobol_dim1(uint32_t index);
+
+class Sampler {
+ public:
+  Sampler(int spp, uint64_t seed) : spp_(uint32_t(spp)), seed_(seed) {}
+  void start_pixel_sample(int px, int py, int sample_index) {
+    pixel_hash_ = hash_combine(hash_combine(uint64_t(uint32_t(px)), uint64_t(uint32_t(py))), seed_);
+    index_ = uint32_t(sample_index);
+    dim_ = 0;
+  }
+  float get_1d();
+  Vec2 get_2d();
+  int samples_per_pixel() const { return int(spp_); }
+  uint64_t seed() const { return seed_; }
+
+ private:
+  uint32_t spp_;
+  uint64_t seed_;
+  uint64_t pixel_hash_ = 0;
+  uint32_t index_ = 0, dim_ = 0;
+};
+
+// A small fast PRNG (PCG32) for places that need a stream rather than a point set: noise
+// synthesis, tests, benchmark ray generation.
+class Pcg32 {
+ public:
+  explicit Pcg32(uint64_t seed = 0x853c49e6748fea9bULL, uint64_t stream = 0xda3e39cb94b95bdbULL) {
+    state_ = 0;
+    inc_ = (stream << 1u) | 1u;
+    next_u32();
+    state_ += seed;
+    next_u32();
+  }
+  uint32_t next_u32() {
+    uint64_t old = state_;
+    state_ = old * 6364136223846793005ULL + inc_;
+    uint32_t xorshifted = uint32_t(((old >> 18u) ^ old) >> 27u);
+    uint32_t rot = uint32_t(old >> 59u);
+    return (xorshifted >> rot) | (xorshifted << ((-rot) & 31));
+  }
+  float next_float() { return std::min(float(next_u32()) * 0x1p-32f, kOneMinusEpsilon); }
+  double next_double() { return std::min(double(next_u32()) * 0x1p-32, 1.0 - 1e-16); }
+
+ private:
+  uint64_t state_, inc_;
+};
+
+}  // namespace sweep

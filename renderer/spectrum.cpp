@@ -1,0 +1,167 @@
+#include "renderer/spectrum.h"
+
+#include <algorithm>
+#include <vector>
+
+#include "renderer/rgb_to_spectrum.h"
+#include "renderer/spectral_tables.h"
+
+namespace sweep {
+namespace {
+
+float table_lookup(const float* t, float lambda) {
+  float f = (lambda - kLambdaMin) / 5.f;
+  if (!(f >= 0) || f > 94) return 0;
+  int i = std::min(int(f), 93);
+  float a = f - i;
+  return (1 - a) * t[i] + a * t[i + 1];
+}
+
+class ConstantSpectrum final : public Spectrum {
+ public:
+  explicit ConstantSpectrum(float c) : c_(c) {}
+  float value(float) const override { return c_; }
+  float max_value() const override { return c_; }
+ private:
+  float c_;
+};
+
+class SigmoidSpectrum final : public Spectrum {
+ public:
+  SigmoidSpectrum(SigmoidPolynomial p, float scale) : p_(p), scale_(scale) {}
+  float value(float l) const override { return scale_ * p_(l); }
+  float max_value() const override { return scale_ * p_.max_value(); }
+ private:
+  SigmoidPolynomial p_;
+  float scale_;
+};
+
+class ProductSpectrum final : public Spectrum {
+ public:
+  ProductSpectrum(SpectrumPtr a, SpectrumPtr b) : a_(std::move(a)), b_(std::move(b)) {}
+  float value(float l) const override { return a_->value(l) * b_->value(l); }
+  float max_value() const override { return a_->max_value() * b_->max_value(); }
+ private:
+  SpectrumPtr a_, b_;
+};
+
+class TabulatedSpectrum final : public Spectrum {
+ public:
+  TabulatedSpectrum(const float* t, float scale) : t_(t), scale_(scale) {
+    max_ = scale * *std::max_element(t, t + 95);
+  }
+  float value(float l) const override { return scale_ * table_lookup(t_, l); }
+  float max_value() const override { return max_; }
+ private:
+  const float* t_;
+  float scale_, max_;
+};
+
+class BlackbodySpectrum final : public Spectrum {
+ public:
+  BlackbodySpectrum(float kelvin, float scale) : k_(kelvin), scale_(scale) {
+    double y = 0;
+    for (int i = 0; i < 95; ++i) y += blackbody(360 + 5 * i, kelvin) * kCieY[i] * 5;
+    norm_ = float(scale / (y / cie_y_integral()));
+    double peak_nm = 2.8977721e6 / kelvin;  // Wien's displacement law
+    max_ = float(norm_ * blackbody(std::clamp(peak_nm, 360.0, 830.0), kelvin));
+  }
+  float value(float l) const override { return float(norm_ * blackbody(l, k_)); }
+  float max_value() const override { return max_; }
+ private:
+  float k_, scale_;
+  float norm_, max_;
+};
+
+class PiecewiseLinearSpectrum final : public Spectrum {
+ public:
+  PiecewiseLinearSpectrum(std::vector<float> nm, std::vector<float> v) : nm_(std::move(nm)), v_(std::move(v)) {
+    max_ = *std::max_element(v_.begin(), v_.end());
+  }
+  float value(float l) const override {
+    if (l < nm_.front() || l > nm_.back()) return 0;
+    size_t i = std::upper_bound(nm_.begin(), nm_.end(), l) - nm_.begin();
+    if (i == 0) return v_.front();
+    if (i >= nm_.size()) return v_.back();
+    float t = (l - nm_[i - 1]) / (nm_[i] - nm_[i - 1]);
+    return (1 - t) * v_[i - 1] + t * v_[i];
+  }
+  float max_value() const override { return max_; }
+ private:
+  std::vector<float> nm_, v_;
+  float max_;
+};
+
+}  // namespace
+
+double cie_y_integral() {
+  static const double v = [] {
+    double s = 0;
+    for (int i = 0; i < 95; ++i) s += kCieY[i] * ((i == 0 || i == 94) ? 2.5 : 5.0);
+    return s;
+  }();
+  return v;
+}
+
+float cie_x(float l) { return table_lookup(kCieX, l); }
+float cie_y(float l) { return table_lookup(kCieY, l); }
+float cie_z(float l) { return table_lookup(kCieZ, l); }
+float cie_d65(float l) { return table_lookup(kCieD65, l); }
+
+double blackbody(double lambda_nm, double T) {
+  const double c = 299792458.0, h = 6.62606957e-34, kb = 1.3806488e-23;
+  double l = lambda_nm * 1e-9;
+  return (2 * h * c * c) / (std::pow(l, 5) * (std::exp((h * c) / (l * kb * T)) - 1));
+}
+
+double spectrum_to_y(const Spectrum& s) {
+  double y = 0;
+  for (int i = 0; i < 95; ++i) y += double(s.value(360.f + 5 * i)) * kCieY[i] * ((i == 0 || i == 94) ? 2.5 : 5.0);
+  return y / cie_y_integral();
+}
+
+SpectrumPtr make_constant_spectrum(float c) { return std::make_shared<ConstantSpectrum>(c); }
+
+SpectrumPtr make_rgb_albedo(Vec3 rgb) { return std::make_shared<SigmoidSpectrum>(rgb_to_sigmoid(rgb), 1.f); }
+
+SpectrumPtr make_rgb_unbounded(Vec3 rgb) {
+  float m = std::max({rgb.x, rgb.y, rgb.z});
+  if (m <= 0) return make_constant_spectrum(0);
+  // Scale so the largest component maps to 1/2: the sigmoid then has room above and below
+  // (pbrt-v4's RGBUnboundedSpectrum).
+  float scale = 2 * m;
+  return std::make_shared<SigmoidSpectrum>(rgb_to_sigmoid(rgb / scale), scale);
+}
+
+SpectrumPtr make_d65(float scale) {
+  static const double y = [] {
+    TabulatedSpectrum d(kCieD65, 1.f);
+    return spectrum_to_y(d);
+  }();
+  return std::make_shared<TabulatedSpectrum>(kCieD65, float(scale / y));
+}
+
+SpectrumPtr make_rgb_illuminant(Vec3 rgb) {
+  return std::make_shared<ProductSpectrum>(make_rgb_unbounded(rgb), make_d65(1.f));
+}
+
+SpectrumPtr make_blackbody(float kelvin, float scale) { return std::make_shared<BlackbodySpectrum>(kelvin, scale); }
+
+SpectrumPtr make_piecewise_linear(std::vector<float> nm, std::vector<float> values) {
+  return std::make_shared<PiecewiseLinearSpectrum>(std::move(nm), std::move(values));
+}
+
+Vec3 to_xyz(const SampledSpectrum& L, const SampledWavelengths& w) {
+  float X = 0, Y = 0, Z = 0;
+  for (int i = 0; i < kNumWavelengths; ++i) {
+    if (w.pdf[i] == 0) continue;
+    float v = L[i] / w.pdf[i];
+    X += v * cie_x(w.lambda[i]);
+    Y += v * cie_y(w.lambda[i]);
+    Z += v * cie_z(w.lambda[i]);
+  }
+  float norm = float(1.0 / (kNumWavelengths * cie_y_integral()));
+  return {X * norm, Y * norm, Z * norm};
+}
+
+}  // namespace sweep

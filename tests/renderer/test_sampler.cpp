@@ -1,0 +1,66 @@
+// The sampler's building blocks against their defining properties.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <set>
+#include <vector>
+
+#include "renderer/sampler.h"
+
+using namespace sweep;
+
+TEST_CASE("permutation_element is a permutation of [0, n)", "[sampler]") {
+  for (uint32_t n : {1u, 2u, 7u, 16u, 100u, 1000u}) {
+    std::set<uint32_t> seen;
+    for (uint32_t i = 0; i < n; ++i) seen.insert(permutation_element(i, n, 12345u + n));
+    CHECK(seen.size() == n);
+    CHECK(*seen.rbegin() == n - 1);
+  }
+}
+
+TEST_CASE("Sobol' points are a (0,2)-sequence: every elementary interval of a power-of-two prefix holds one point", "[sampler]") {
+  // 256 points: for every split 2^a x 2^b with a+b = 8 each cell must contain exactly one point,
+  // also after Owen scrambling (which preserves the property).
+  for (uint32_t seed : {0u, 0xdeadbeefu}) {
+    for (int a = 0; a <= 8; ++a) {
+      int b = 8 - a;
+      std::vector<int> count(256, 0);
+      for (uint32_t i = 0; i < 256; ++i) {
+        uint32_t x = owen_scramble(sobol_dim0(i), seed), y = owen_scramble(sobol_dim1(i), seed * 3 + 1);
+        uint32_t cx = a ? x >> (32 - a) : 0, cy = b ? y >> (32 - b) : 0;
+        count[(cx << b) | cy]++;
+      }
+      CHECK(std::all_of(count.begin(), count.end(), [](int c) { return c == 1; }));
+    }
+  }
+}
+
+TEST_CASE("Sampler values depend only on pixel, index, dimension and seed", "[sampler]") {
+  Sampler a(16, 7), b(16, 7), c(16, 8);
+  a.start_pixel_sample(3, 5, 9);
+  float a1 = a.get_1d();
+  Vec2 a2 = a.get_2d();
+  b.start_pixel_sample(100, 100, 1);  // touching another pixel first changes nothing
+  b.get_2d();
+  b.start_pixel_sample(3, 5, 9);
+  CHECK(b.get_1d() == a1);
+  Vec2 b2 = b.get_2d();
+  CHECK((b2.x == a2.x && b2.y == a2.y));
+  c.start_pixel_sample(3, 5, 9);
+  CHECK(c.get_1d() != a1);
+}
+
+TEST_CASE("Sampler mean over a pixel's samples is 1/2 with far less than random error", "[sampler]") {
+  // With 64 stratified samples, the mean of a 1D dimension is within 1/64 of 1/2 (each elementary
+  // interval holds a point); independent uniforms would have std. error 0.036, twice that bound.
+  Sampler s(64, 1);
+  for (int dim = 0; dim < 6; ++dim) {
+    double sum = 0;
+    for (int i = 0; i < 64; ++i) {
+      s.start_pixel_sample(10, 20, i);
+      for (int d = 0; d < dim; ++d) s.get_1d();
+      sum += s.get_1d();
+    }
+    CHECK(std::abs(sum / 64 - 0.5) < 1.0 / 64);
+  }
+}
