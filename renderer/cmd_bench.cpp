@@ -1,0 +1,46 @@
+// `sweep bench [NAME ...] [--threads K] [--quick] [--json]`: runs registered benchmarks.
+#include <iostream>
+
+#include "renderer/bench.h"
+#include "renderer/command.h"
+#include "renderer/error.h"
+
+namespace sweep {
+namespace {
+
+struct Opts {
+  std::vector<std::string> names;
+  BenchOptions bench;
+  bool list = false;
+};
+
+CommandRegistration reg("bench", "Run benchmarks (speed ratios measured in one run)", [](CLI::App& app) {
+  auto o = std::make_shared<Opts>();
+  app.add_option("names", o->names, "Benchmarks to run (default: all)");
+  app.add_option("--threads", o->bench.threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  app.add_flag("--quick", o->bench.quick, "Small problem sizes, for a smoke test");
+  app.add_flag("--list", o->list, "List the benchmarks and exit");
+  return [o]() {
+    auto& list = bench_list();
+    if (o->list) {
+      for (auto& b : list) std::cout << b.name << "\t" << b.description << "\n";
+      return kExitOk;
+    }
+    for (auto& n : o->names) {
+      bool found = false;
+      for (auto& b : list) found |= b.name == n;
+      if (!found) throw InputError("unknown benchmark \"" + n + "\" (sweep bench --list)");
+    }
+    nlohmann::json all = nlohmann::json::object();
+    for (auto& b : list) {
+      if (!o->names.empty() && std::find(o->names.begin(), o->names.end(), b.name) == o->names.end()) continue;
+      std::cerr << "bench " << b.name << ": " << b.description << "\n";
+      all[b.name] = b.run(o->bench);
+      std::cout << nlohmann::json{{b.name, all[b.name]}}.dump(2) << std::endl;
+    }
+    return kExitOk;
+  };
+});
+
+}  // namespace
+}  // namespace sweep
