@@ -66,6 +66,10 @@ Image read_image(const std::string& path) {
     else if (p.type() == OIIO::TypeDesc::INT) img.metadata[name] = p.get_int();
     else if (p.type() == OIIO::TypeDesc::FLOAT) img.metadata[name] = p.get_float();
     else if (p.type() == OIIO::TypeDesc::DOUBLE) img.metadata[name] = double(p.get_float());
+    else if (p.type().basetype == OIIO::TypeDesc::FLOAT && p.type().aggregate == 1 && p.type().arraylen > 0) {
+      const float* f = (const float*)p.data();
+      img.metadata[name] = std::vector<float>(f, f + p.type().arraylen);
+    }
   }
   in->close();
   return img;
@@ -78,7 +82,11 @@ static void add_metadata(OIIO::ImageSpec& spec, const nlohmann::json& md) {
     else if (v.is_number_integer()) spec.attribute(it.key(), int(v.get<long long>()));
     else if (v.is_number()) spec.attribute(it.key(), float(v.get<double>()));
     else if (v.is_boolean()) spec.attribute(it.key(), int(v.get<bool>()));
-    else spec.attribute(it.key(), v.dump());
+    else if (v.is_array() && !v.empty() && std::all_of(v.begin(), v.end(), [](const auto& e) { return e.is_number(); })) {
+      std::vector<float> f;
+      for (auto& e : v) f.push_back(e.get<float>());
+      spec.attribute(it.key(), OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, int(f.size())), f.data());
+    } else spec.attribute(it.key(), v.dump());
   }
 }
 

@@ -1,0 +1,133 @@
+// Integrator "path": unidirectional path tracing with next-event estimation and multiple
+// importance sampling (power heuristic) between light and BSDF sampling, Russian roulette and a
+// maximum depth.
+//   {"type": "path", "max_depth": 5, "rr_depth": 3}
+// max_depth counts scattering events: max_depth 1 gives direct lighting only (pbrt-v4's convention).
+// Russian roulette starts after rr_depth bounces, survival probability min(1, max throughput).
+#include "integrators/integrator.h"
+#include "renderer/scene.h"
+
+namespace sweep {
+namespace {
+
+class PathIntegrator final : public Integrator {
+ public:
+  PathIntegrator(int max_depth, int rr_depth) : max_depth_(max_depth), rr_depth_(rr_depth) {}
+
+  SampledSpectrum Li(const Scene& scene, const Ray& camera_ray, SampledWavelengths& w, Sampler& sampler,
+                     TraceStats& stats, std::span<float>) const override {
+    SampledSpectrum L(0.f), beta(1.f);
+    Ray ray = camera_ray;
+    bool specular = true;  // the previous vertex was the camera or a delta lobe: no MIS
+    float prev_pdf = 0;
+    Vec3 prev_p = ray.o;
+    const float time = ray.time;
+    for (int depth = 0;; ++depth) {
+      SurfaceHit hit;
+      ++stats.rays;
+      if (!scene.accel.intersect(ray, hit)) {
+        for (const Light* env : scene.environment_lights) {
+          SampledSpectrum Le = env->environment(ray.d, w);
+          if (specular) {
+            L += beta * Le;
+          } else {
+            int li = light_index(scene, env);
+            float lp = scene.light_pmf(li) * env->pdf_environment(ray.d);
+            L += beta * Le * power_heuristic(prev_pdf, lp);
+          }
+        }
+        break;
+      }
+      const SceneObject& obj = scene.object(hit.object);
+      if (obj.light >= 0) {
+        const Light* light = scene.lights[obj.light].get();
+        SampledSpectrum Le = light->emitted(hit, ray.d, w);
+        if (!Le.is_black()) {
+          if (specular) {
+            L += beta * Le;
+          } else {
+            float lp = scene.light_pmf(obj.light) * light->pdf_hit(prev_p, hit, time);
+            L += beta * Le * power_heuristic(prev_pdf, lp);
+          }
+        }
+      }
+      if (!obj.material || depth == max_depth_) break;
+
+      // Shading frame on the side the ray arrives from.
+      Vec3 wo_world = -ray.d;
+      Frame frame(hit.ns);
+      Vec3 wo = frame.to_local(wo_world);
+      if (wo.z == 0) break;
+      TextureContext tc{hit.p, hit.uv};
+      const Material& mat = *obj.material;
+
+      // Next-event estimation.
+      if (!mat.is_delta() && !scene.lights.empty()) {
+        float pmf;
+        int li = scene.light_choice.sample_discrete(sampler.get_1d(), &pmf);
+        Vec2 ul = sampler.get_2d();
+        const Light& light = *scene.lights[li];
+        if (auto ls = light.sample(hit.p, time, ul, w)) {
+          Vec3 wi = frame.to_local(ls->wi);
+          SampledSpectrum f = mat.eval(tc, wo, wi, w);
+          // Shading normals must not let light leak through the geometric surface.
+          if (!f.is_black() && dot(ls->wi, hit.ng) * dot(wo_world, hit.ng) > 0) {
+            Vec3 o = offset_ray_origin(hit.p, hit.ng, ls->wi);
+            float tmax = std::isinf(ls->dist) ? std::numeric_limits<float>::infinity() : ls->dist * (1 - 1e-3f);
+            ++stats.shadow_rays;
+            if (!scene.accel.occluded(o, ls->wi, tmax, time)) {
+              float light_pdf = pmf * ls->pdf;
+              float mis = power_heuristic(light_pdf, mat.pdf(tc, wo, wi, w));
+              L += beta * f * ls->L * (std::abs(wi.z) * mis / light_pdf);
+            }
+          }
+        }
+      } else {
+        sampler.get_1d();
+        sampler.get_2d();  // keep the dimension layout the same on every vertex
+      }
+
+      // Continue the path by BSDF sampling.
+      float uc = sampler.get_1d();
+      Vec2 ub = sampler.get_2d();
+      auto bs = mat.sample(tc, wo, uc, ub, w);
+      if (!bs || bs->pdf == 0 || bs->f.is_black()) break;
+      Vec3 wi_world = frame.to_world(bs->wi);
+      if (dot(wi_world, hit.ng) * dot(wo_world, hit.ng) <= 0 && !bs->delta) {
+        // Reflection by the shading normal into the geometric surface: no valid path.
+        if (bs->wi.z * wo.z > 0) break;
+      }
+      beta *= bs->f * (std::abs(bs->wi.z) / bs->pdf);
+      specular = bs->delta;
+      prev_pdf = bs->pdf;
+      prev_p = hit.p;
+      ray = Ray{offset_ray_origin(hit.p, hit.ng, wi_world), wi_world, std::numeric_limits<float>::infinity(), time};
+
+      if (depth + 1 >= rr_depth_) {
+        float q = std::min(1.f, beta.max());
+        if (sampler.get_1d() >= q) break;
+        beta *= 1 / q;
+      }
+    }
+    return L;
+  }
+
+  json describe() const override { return {{"type", "path"}, {"max_depth", max_depth_}, {"rr_depth", rr_depth_}}; }
+
+ private:
+  static int light_index(const Scene& scene, const Light* l) {
+    for (size_t i = 0; i < scene.lights.size(); ++i)
+      if (scene.lights[i].get() == l) return int(i);
+    return 0;
+  }
+  int max_depth_, rr_depth_;
+};
+
+IntegratorRegistry::Registration reg("path", [](Params& p) -> std::unique_ptr<Integrator> {
+  int max_depth = p.get_int("max_depth", 5, Range::at_least(0));
+  int rr_depth = p.get_int("rr_depth", 3, Range::at_least(1));
+  return std::make_unique<PathIntegrator>(max_depth, rr_depth);
+});
+
+}  // namespace
+}  // namespace sweep

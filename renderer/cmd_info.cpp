@@ -1,0 +1,27 @@
+// `sweep info SCENE.json [--set PATH=VALUE ...]`: what the scene resolves to, as JSON on stdout.
+#include <iostream>
+
+#include "renderer/command.h"
+#include "renderer/scene.h"
+
+namespace sweep {
+namespace {
+
+struct Opts {
+  std::string scene;
+  std::vector<std::string> sets;
+};
+
+CommandRegistration reg("info", "Print what a scene resolves to (camera, lights, objects, motion) as JSON", [](CLI::App& app) {
+  auto o = std::make_shared<Opts>();
+  app.add_option("scene", o->scene, "Scene file (JSON)")->required();
+  app.add_option("--set", o->sets, "Override a scene value by its JSON path")->take_all();
+  return [o]() {
+    auto scene = load_scene(o->scene, o->sets);
+    std::cout << describe_scene(*scene).dump(2) << std::endl;
+    return kExitOk;
+  };
+});
+
+}  // namespace
+}  // namespace sweep

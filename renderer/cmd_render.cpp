@@ -1,0 +1,79 @@
+// `sweep render SCENE.json -o OUT.exr [--spp N] [--seed S] [--threads K] [--set PATH=VALUE ...]
+//  [--quiet] [--preview PNG | --no-preview] [--preview-exposure EV]`
+// Renders a scene to EXR (written to a temporary name, renamed when complete) and, unless told not
+// to, an sRGB PNG preview beside it (OUT.png).
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "renderer/command.h"
+#include "renderer/progress.h"
+#include "renderer/render.h"
+
+namespace sweep {
+namespace {
+
+struct Opts {
+  std::string scene, output, preview;
+  int spp = 0, threads = 0;
+  long long seed = -1;
+  std::vector<std::string> sets;
+  bool quiet = false, no_preview = false;
+  float preview_exposure = 0;
+};
+
+void check_output_path(const std::string& out) {
+  namespace fs = std::filesystem;
+  fs::path p(out);
+  fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError(out + ": output folder does not exist");
+  if (p.extension() != ".exr") throw InputError(out + ": output must be an .exr file");
+}
+
+int run(const Opts& o) {
+  check_output_path(o.output);
+  auto scene = load_scene(o.scene, o.sets);
+  RenderOptions ro;
+  ro.spp = o.spp;
+  ro.threads = o.threads;
+  if (o.seed >= 0) ro.seed = uint64_t(o.seed);
+  Progress progress("render", o.quiet);
+  ro.progress = [&](double f) { progress.update(f); };
+  RenderResult r = render(*scene, ro);
+  progress.finish();
+  r.image.metadata = render_metadata(*scene, r);
+  r.image.metadata["sweep:scene"] = describe_scene(*scene).dump();
+  write_exr(o.output, r.image, scene->film.half ? PixelType::Half : PixelType::Float);
+  std::string preview;
+  if (!o.no_preview && scene->integrator->has_beauty()) {
+    preview = o.preview.empty() ? std::filesystem::path(o.output).replace_extension(".png").string() : o.preview;
+    write_png_preview(preview, r.image, o.preview_exposure);
+  }
+  if (!o.quiet) {
+    std::printf("wrote %s%s%s: %dx%d, %d spp, %.2fs (%.0f camera samples/s, %.0f rays/s)\n", o.output.c_str(),
+                preview.empty() ? "" : " and ", preview.c_str(), scene->film.width, scene->film.height, r.spp, r.seconds,
+                double(r.samples) / r.seconds, double(r.stats.rays + r.stats.shadow_rays) / r.seconds);
+  }
+  if (r.nonfinite_samples)
+    std::fprintf(stderr, "sweep: warning: %llu non-finite samples were dropped\n", (unsigned long long)r.nonfinite_samples);
+  return kExitOk;
+}
+
+CommandRegistration reg("render", "Render a scene file to EXR (and a PNG preview)", [](CLI::App& app) {
+  auto o = std::make_shared<Opts>();
+  app.add_option("scene", o->scene, "Scene file (JSON)")->required();
+  app.add_option("-o,--output", o->output, "Output EXR")->required();
+  app.add_option("--spp", o->spp, "Samples per pixel (overrides the scene)")->check(CLI::PositiveNumber);
+  app.add_option("--seed", o->seed, "Sampler seed (overrides the scene)")->check(CLI::NonNegativeNumber);
+  app.add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
+  app.add_option("--set", o->sets, "Override a scene value by its JSON path, e.g. camera.fov=30")->take_all();
+  app.add_flag("--quiet", o->quiet, "No progress or summary output");
+  app.add_option("--preview", o->preview, "PNG preview path (default: OUT.png)");
+  app.add_flag("--no-preview", o->no_preview, "Do not write a PNG preview");
+  app.add_option("--preview-exposure", o->preview_exposure, "Preview exposure in stops");
+  return [o]() { return run(*o); };
+});
+
+}  // namespace
+}  // namespace sweep

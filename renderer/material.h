@@ -1,0 +1,40 @@
+// BSDFs. A material is evaluated in the local shading frame (z = shading normal) and may change the
+// sampled wavelengths (a dispersive interface terminates the secondary ones). Materials are plugins
+// (renderer/materials/*.cpp), registered by the "type" a scene file names.
+#pragma once
+#include <memory>
+#include <optional>
+
+#include "renderer/params.h"
+#include "renderer/registry.h"
+#include "renderer/spectrum.h"
+#include "renderer/texture.h"
+
+namespace sweep {
+
+struct BsdfSample {
+  SampledSpectrum f;   // BSDF value (not times cosine)
+  Vec3 wi;             // local frame
+  float pdf = 0;       // solid-angle density; for a delta lobe the discrete probability
+  bool delta = false;  // a specular event: no light sampling, no MIS
+};
+
+class Material {
+ public:
+  virtual ~Material() = default;
+  // f(wo, wi), both directions in the local frame pointing away from the surface.
+  virtual SampledSpectrum eval(const TextureContext& tc, Vec3 wo, Vec3 wi, const SampledWavelengths& w) const = 0;
+  virtual float pdf(const TextureContext& tc, Vec3 wo, Vec3 wi, const SampledWavelengths& w) const = 0;
+  virtual std::optional<BsdfSample> sample(const TextureContext& tc, Vec3 wo, float uc, Vec2 u,
+                                           SampledWavelengths& w) const = 0;
+  // True if every lobe is a delta: light sampling is then skipped at this vertex.
+  virtual bool is_delta() const { return false; }
+  // The albedo-like colour shown by the AOV pass (a rough reflectance).
+  virtual SampledSpectrum albedo(const TextureContext& tc, const SampledWavelengths& w) const { return SampledSpectrum(0.f); }
+};
+using MaterialPtr = std::shared_ptr<const Material>;
+using MaterialRegistry = Registry<Material, Params&>;
+
+MaterialPtr make_material(Params& p);
+
+}  // namespace sweep

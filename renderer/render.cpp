@@ -1,0 +1,151 @@
+#include "renderer/render.h"
+
+#include <chrono>
+#include <ctime>
+#include <mutex>
+#include <thread>
+
+#include <tbb/blocked_range.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "integrators/integrator.h"
+
+namespace sweep {
+namespace {
+
+constexpr int kTile = 16;
+
+// Importance-samples the pixel filter: the offset is drawn from the filter itself, so every sample
+// has the same weight and a pixel is the plain mean of its samples (pbrt-v4's approach). This keeps
+// each pixel's estimate inside that pixel's own loop, which determinism needs.
+Vec2 filter_offset(const FilmSettings& f, Vec2 u) {
+  switch (f.filter) {
+    case FilterType::Tent: return {sample_tent(u.x, f.filter_radius), sample_tent(u.y, f.filter_radius)};
+    case FilterType::Gaussian:
+      return {sample_truncated_gaussian(u.x, f.filter_sigma, f.filter_radius),
+              sample_truncated_gaussian(u.y, f.filter_sigma, f.filter_radius)};
+    default: return {(2 * u.x - 1) * f.filter_radius, (2 * u.y - 1) * f.filter_radius};
+  }
+}
+
+}  // namespace
+
+RenderResult render(const Scene& scene, const RenderOptions& opts) {
+  RenderResult res;
+  const FilmSettings& film = scene.film;
+  res.spp = opts.spp > 0 ? opts.spp : scene.spp;
+  res.seed = opts.seed ? *opts.seed : scene.seed;
+  res.threads = opts.threads > 0 ? opts.threads : tbb::info::default_concurrency();
+  const Integrator& integ = *scene.integrator;
+  std::vector<std::string> channels;
+  if (integ.has_beauty()) channels = {"R", "G", "B"};
+  auto aov_names = integ.aov_channels();
+  channels.insert(channels.end(), aov_names.begin(), aov_names.end());
+  const int n_aov = int(aov_names.size()), aov_base = integ.has_beauty() ? 3 : 0;
+  res.image = Image(film.width, film.height, channels);
+
+  const int tiles_x = (film.width + kTile - 1) / kTile, tiles_y = (film.height + kTile - 1) / kTile;
+  const int n_tiles = tiles_x * tiles_y;
+  std::atomic<int> tiles_done{0};
+  std::mutex stats_mutex;
+  std::atomic<uint64_t> nonfinite{0};
+
+  auto t0 = std::chrono::steady_clock::now();
+  std::clock_t c0 = std::clock();
+  std::atomic<bool> finished{false};
+  std::thread monitor;
+  if (opts.progress) {
+    monitor = std::thread([&] {
+      while (!finished.load()) {
+        opts.progress(double(tiles_done.load()) / n_tiles);
+        for (int i = 0; i < 10 && !finished.load(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+    });
+  }
+
+  tbb::task_arena arena(res.threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, n_tiles, 1), [&](const tbb::blocked_range<int>& range) {
+      set_embree_thread_flags();
+      TraceStats local;
+      uint64_t local_nonfinite = 0;
+      Sampler sampler(res.spp, res.seed);
+      std::vector<float> aov(n_aov);
+      std::vector<double> aov_sum(n_aov);
+      for (int tile = range.begin(); tile != range.end(); ++tile) {
+        int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+        for (int y = y0; y < std::min(y0 + kTile, film.height); ++y) {
+          for (int x = x0; x < std::min(x0 + kTile, film.width); ++x) {
+            double sum[3] = {0, 0, 0};
+            std::fill(aov_sum.begin(), aov_sum.end(), 0.0);
+            for (int s = 0; s < res.spp; ++s) {
+              sampler.start_pixel_sample(x, y, s);
+              SampledWavelengths w = SampledWavelengths::sample_uniform(sampler.get_1d());
+              Vec2 off = filter_offset(film, sampler.get_2d());
+              CameraSample cs{{x + 0.5f + off.x, y + 0.5f + off.y}, sampler.get_2d(), sampler.get_1d()};
+              auto cr = scene.camera->generate_ray(cs);
+              ++local.camera_rays;
+              if (!cr) continue;
+              std::fill(aov.begin(), aov.end(), 0.f);
+              SampledSpectrum L = integ.Li(scene, cr->ray, w, sampler, local, aov);
+              L *= cr->weight;
+              if (!L.is_finite()) {
+                ++local_nonfinite;
+                continue;
+              }
+              Vec3 xyz = to_xyz(L, w);
+              sum[0] += xyz.x;
+              sum[1] += xyz.y;
+              sum[2] += xyz.z;
+              for (int k = 0; k < n_aov; ++k) aov_sum[k] += std::isfinite(aov[k]) ? aov[k] : 0.f;
+            }
+            // Non-finite samples are dropped but still count in the mean, so they bias towards 0
+            // rather than brightening the pixel; their number is reported.
+            double inv = 1.0 / res.spp;
+            if (aov_base == 3) {
+              Vec3 rgb = xyz_to_rgb(film.color_space, {float(sum[0] * inv), float(sum[1] * inv), float(sum[2] * inv)});
+              res.image.at(x, y, 0) = rgb.x;
+              res.image.at(x, y, 1) = rgb.y;
+              res.image.at(x, y, 2) = rgb.z;
+            }
+            for (int k = 0; k < n_aov; ++k) res.image.at(x, y, aov_base + k) = float(aov_sum[k] * inv);
+          }
+        }
+        tiles_done.fetch_add(1);
+      }
+      nonfinite += local_nonfinite;
+      std::lock_guard<std::mutex> lock(stats_mutex);
+      res.stats.add(local);
+    });
+  });
+  finished = true;
+  if (monitor.joinable()) monitor.join();
+  if (opts.progress) opts.progress(1.0);
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.cpu_seconds = double(std::clock() - c0) / CLOCKS_PER_SEC;
+  res.nonfinite_samples = nonfinite.load();
+  res.samples = uint64_t(film.width) * film.height * res.spp;
+  return res;
+}
+
+json render_metadata(const Scene& scene, const RenderResult& r) {
+  json md;
+  md["software"] = std::string("sweep ") + SWEEP_VERSION;
+  md["sweep:version"] = SWEEP_VERSION;
+  md["sweep:sceneFile"] = scene.file;
+  md["sweep:sceneHash"] = scene.hash;
+  md["sweep:spp"] = r.spp;
+  md["sweep:seed"] = std::to_string(r.seed);
+  md["sweep:renderSeconds"] = r.seconds;
+  md["sweep:nonfiniteSamples"] = std::to_string(r.nonfinite_samples);
+  md["sweep:colorSpace"] = color_space_name(scene.film.color_space);
+  md["sweep:camera"] = scene.camera->describe().dump();
+  md["sweep:integrator"] = scene.integrator->describe().dump();
+  auto ch = color_space_chromaticities(scene.film.color_space);
+  md["chromaticities"] = std::vector<float>(ch.begin(), ch.end());
+  return md;
+}
+
+}  // namespace sweep

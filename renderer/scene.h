@@ -1,0 +1,62 @@
+// A loaded scene: everything a render needs, resolved from the scene file and its overrides.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "camera/camera.h"
+#include "renderer/color.h"
+#include "renderer/embree_scene.h"
+#include "renderer/light.h"
+#include "renderer/sampling.h"
+#include "renderer/scene_object.h"
+
+namespace sweep {
+
+class Integrator;
+
+enum class FilterType { Box, Tent, Gaussian };
+
+struct FilmSettings {
+  int width = 256, height = 256;
+  FilterType filter = FilterType::Box;
+  float filter_radius = 0.5f;  // pixels
+  float filter_sigma = 0.5f;   // Gaussian only
+  ColorSpace color_space = ColorSpace::LinearSrgb;
+  bool half = false;           // EXR pixel type
+};
+
+struct Scene {
+  std::string file;           // the scene file, "" for a scene built in memory
+  std::string hash;           // hex hash of the resolved scene JSON (file + overrides)
+  json resolved;              // the scene JSON after overrides
+  FilmSettings film;
+  int spp = 16;
+  uint64_t seed = 0;
+  std::vector<SceneObject> objects;
+  std::vector<std::unique_ptr<Light>> lights;
+  Distribution1D light_choice;  // proportional to light power
+  std::vector<const Light*> environment_lights;
+  std::unique_ptr<Camera> camera;
+  std::unique_ptr<Integrator> integrator;
+  EmbreeScene accel;
+
+  const SceneObject& object(int i) const { return objects[i]; }
+  // Light choice probability of light `i`.
+  float light_pmf(int i) const { return light_choice.pmf(i); }
+  ~Scene();
+};
+
+// Sets a scene value by its path: "camera.fov=30", "objects[1].motion.velocity=[1,0,0]",
+// "objects.1.name=fish". The value is JSON if it parses as JSON, else a string. Throws InputError
+// for a path that does not exist up to its last element.
+void apply_override(json& scene, const std::string& assignment);
+
+// Reads, overrides and loads a scene file. Errors name the file and the JSON path.
+std::unique_ptr<Scene> load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+std::unique_ptr<Scene> load_scene_json(json j, const std::string& file_for_messages);
+
+// What the scene resolves to (camera, lights, objects, motion), for `sweep info` and headers.
+json describe_scene(const Scene& s);
+
+}  // namespace sweep

@@ -1,0 +1,277 @@
+// Scene files (JSON): see scenes/README.md for the format. Top-level keys: film, sampler,
+// integrator, camera, materials, lights, objects. Every value is read through Params, so unknown
+// keys, wrong types and out-of-range values are errors naming the file and the JSON path.
+#include <fstream>
+#include <sstream>
+
+#include "integrators/integrator.h"
+#include "renderer/scene.h"
+
+namespace sweep {
+
+Scene::~Scene() = default;
+
+namespace {
+
+std::string hex_hash(const std::string& s) {
+  // FNV-1a, 64-bit: identifies the resolved scene in output headers (not a security hash).
+  uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", (unsigned long long)h);
+  return buf;
+}
+
+FilmSettings parse_film(Params& p) {
+  FilmSettings f;
+  if (p.has("resolution")) {
+    auto r = p.get_numbers("resolution");
+    if (r.size() != 2 || r[0] < 1 || r[1] < 1 || r[0] != std::floor(r[0]) || r[1] != std::floor(r[1]) ||
+        r[0] > 65536 || r[1] > 65536)
+      p.fail("resolution", "expected [width, height], positive integers up to 65536");
+    f.width = int(r[0]);
+    f.height = int(r[1]);
+  }
+  if (p.has("filter")) {
+    Params fp = p.child("filter");
+    std::string t = fp.get_enum("type", {"box", "tent", "gaussian"}, "box");
+    f.filter = t == "box" ? FilterType::Box : (t == "tent" ? FilterType::Tent : FilterType::Gaussian);
+    f.filter_radius = fp.get_float("radius", t == "box" ? 0.5 : (t == "tent" ? 1.0 : 1.5), Range::positive());
+    if (f.filter == FilterType::Gaussian) f.filter_sigma = fp.get_float("sigma", 0.5, Range::positive());
+    fp.check_unused();
+  }
+  std::string cs = p.get_enum("color_space", {"srgb", "acescg", "xyz"}, "srgb");
+  f.color_space = parse_color_space(cs);
+  f.half = p.get_enum("pixel_type", {"float", "half"}, "float") == "half";
+  p.check_unused();
+  return f;
+}
+
+}  // namespace
+
+void apply_override(json& scene, const std::string& assignment) {
+  auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) throw InputError("--set " + assignment + ": expected PATH=VALUE");
+  std::string path = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+  // Split "a.b[2].c" or "a.b.2.c" into keys.
+  std::vector<std::string> keys;
+  std::string cur;
+  for (char c : path) {
+    if (c == '.' || c == '[' || c == ']') {
+      if (!cur.empty()) keys.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) keys.push_back(cur);
+  if (keys.empty()) throw InputError("--set " + assignment + ": empty path");
+  json* node = &scene;
+  std::string walked;
+  for (size_t i = 0; i < keys.size(); ++i) {
+    const std::string& k = keys[i];
+    bool last = i + 1 == keys.size();
+    walked += (walked.empty() ? "" : ".") + k;
+    if (node->is_array()) {
+      char* end = nullptr;
+      long idx = std::strtol(k.c_str(), &end, 10);
+      if (*end || idx < 0 || size_t(idx) >= node->size())
+        throw InputError("--set " + assignment + ": " + walked + ": no such array element");
+      node = &(*node)[size_t(idx)];
+    } else if (node->is_object()) {
+      if (!node->contains(k) && !last) (*node)[k] = json::object();  // create intermediate objects
+      node = &(*node)[k];
+    } else {
+      throw InputError("--set " + assignment + ": " + walked + ": parent is not an object or array");
+    }
+  }
+  json v;
+  try {
+    v = json::parse(value);
+  } catch (const json::parse_error&) {
+    v = value;  // a bare word is a string: --set camera.bokeh.type=bowl
+  }
+  *node = v;
+}
+
+std::unique_ptr<Scene> load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open scene file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  json j;
+  try {
+    j = json::parse(ss.str());
+  } catch (const json::parse_error& e) {
+    std::string msg = e.what();
+    auto pos = msg.find("parse error");
+    throw InputError(path + ": invalid JSON: " + (pos == std::string::npos ? msg : msg.substr(pos)));
+  }
+  for (auto& o : overrides) apply_override(j, o);
+  return load_scene_json(std::move(j), path);
+}
+
+std::unique_ptr<Scene> load_scene_json(json j, const std::string& file) {
+  auto scene = std::make_unique<Scene>();
+  scene->file = file;
+  scene->resolved = j;
+  scene->hash = hex_hash(j.dump());
+  Params root(scene->resolved, file, "");
+
+  if (root.has("film")) {
+    Params fp = root.child("film");
+    scene->film = parse_film(fp);
+  }
+  if (root.has("sampler")) {
+    Params sp = root.child("sampler");
+    sp.get_enum("type", {"sobol"}, "sobol");
+    scene->spp = sp.get_int("spp", 16, Range::at_least(1));
+    long long seed = 0;
+    if (sp.has("seed")) {
+      const json& sv = sp.get_json("seed");
+      if (!sv.is_number_integer() || sv.get<long long>() < 0) sp.fail("seed", "expected a non-negative integer");
+      seed = sv.get<long long>();
+    }
+    scene->seed = uint64_t(seed);
+    sp.check_unused();
+  }
+  {
+    json empty = json::object();
+    Params ip = root.has("integrator") ? root.child("integrator") : Params(empty, file, "integrator");
+    scene->integrator = make_integrator(ip);
+  }
+  {
+    Params cp = root.child("camera");
+    scene->camera = make_camera(cp, {scene->film.width, scene->film.height});
+  }
+  const float T = scene->camera->exposure();
+
+  std::map<std::string, MaterialPtr> materials;
+  if (root.has("materials")) {
+    const json& mats = root.get_json("materials");
+    if (!mats.is_object()) root.fail("materials", "expected an object of named materials");
+    Params mp = root.child("materials");
+    for (auto it = mats.begin(); it != mats.end(); ++it) {
+      Params one = mp.child(it.key());
+      materials[it.key()] = make_material(one);
+    }
+  }
+
+  auto object_params = root.children("objects");
+  std::set<std::string> names;
+  for (size_t i = 0; i < object_params.size(); ++i) {
+    Params& op = object_params[i];
+    SceneObject o;
+    o.index = int(i);
+    o.name = op.get_string("name", "object" + std::to_string(i));
+    if (!names.insert(o.name).second) op.fail("name", "duplicate object name \"" + o.name + "\"");
+    if (op.has("labels")) {
+      o.labels = op.get_json("labels");
+      if (!o.labels.is_object()) op.fail("labels", "expected an object");
+    }
+    Params sp = op.child("shape");
+    ShapePtr shape = make_shape(sp);
+    o.motion = parse_motion(op, T);
+    if (o.motion.is_static()) {
+      if (auto baked = shape->transformed(o.motion.steps()[0])) {
+        o.shape = baked;
+        o.motion = Motion();
+      } else {
+        o.shape = shape;
+        o.instanced = true;
+      }
+    } else {
+      o.shape = shape;
+      o.instanced = true;
+    }
+    if (op.has("material")) {
+      const json& mv = op.get_json("material");
+      if (mv.is_string()) {
+        auto it = materials.find(mv.get<std::string>());
+        if (it == materials.end()) op.fail("material", "no material named \"" + mv.get<std::string>() + "\" in materials");
+        o.material = it->second;
+      } else {
+        Params inline_mat = op.child("material");
+        o.material = make_material(inline_mat);
+      }
+    }
+    if (op.has("emission")) {
+      Params ep = op.child("emission");
+      o.emission = parse_spectrum(ep, "radiance", SpectrumKind::Illuminant);
+      o.two_sided_emission = ep.get_bool("two_sided", false);
+      ep.check_unused();
+    }
+    if (!o.material && !o.emission) op.fail("needs a material or an emission (or both)");
+    op.check_unused();
+    scene->objects.push_back(std::move(o));
+  }
+
+  // Scene bounds, for the power of environment lights.
+  float radius = 1;
+  for (auto& o : scene->objects) {
+    auto [c, r] = o.shape->bounding_sphere();
+    radius = std::max(radius, length(o.world_point(c, 0.5f)) + r);
+  }
+  for (auto& o : scene->objects) {
+    if (!o.emission) continue;
+    o.light = int(scene->lights.size());
+    scene->lights.push_back(make_area_light(o));
+  }
+  if (root.has("lights")) {
+    for (auto& lp : root.children("lights")) {
+      scene->lights.push_back(make_environment_light(lp, radius));
+      scene->environment_lights.push_back(scene->lights.back().get());
+    }
+  }
+  std::vector<float> powers;
+  for (auto& l : scene->lights) powers.push_back(std::max(l->power(), 1e-12f));
+  if (!powers.empty()) scene->light_choice = Distribution1D(powers);
+  root.check_unused();
+
+  scene->accel.build(scene->objects);
+  return scene;
+}
+
+json describe_scene(const Scene& s) {
+  json j;
+  j["file"] = s.file;
+  j["hash"] = s.hash;
+  j["film"] = {{"resolution", {s.film.width, s.film.height}}, {"color_space", color_space_name(s.film.color_space)}};
+  j["sampler"] = {{"spp", s.spp}, {"seed", s.seed}};
+  j["integrator"] = s.integrator->describe();
+  j["camera"] = s.camera->describe();
+  const float T = s.camera->exposure();
+  const Affine& w2c = s.camera->world_to_camera();
+  j["lights"] = json::array();
+  for (size_t i = 0; i < s.lights.size(); ++i) {
+    json l = s.lights[i]->describe();
+    l["selection_probability"] = s.light_pmf(int(i));
+    j["lights"].push_back(l);
+  }
+  j["objects"] = json::array();
+  for (auto& o : s.objects) {
+    Vec3 c_obj = o.reference_point();
+    Vec3 p = o.world_point(c_obj, 0.5f);
+    Vec3 v = o.instanced ? o.motion.velocity(c_obj, T) : Vec3{0, 0, 0};
+    Vec3 pc = w2c.point(p);
+    json oj = {{"name", o.name},
+               {"index", o.index},
+               {"shape", o.shape->type()},
+               {"position", {p.x, p.y, p.z}},
+               {"depth", pc.z},
+               {"velocity", {v.x, v.y, v.z}},
+               {"moving", !o.motion.is_static()},
+               {"time_steps", o.motion.steps().size()},
+               {"emissive", bool(o.emission)},
+               {"labels", o.labels}};
+    json extra = s.camera->describe_point(p, v);
+    for (auto it = extra.begin(); it != extra.end(); ++it) oj[it.key()] = it.value();
+    j["objects"].push_back(oj);
+  }
+  return j;
+}
+
+}  // namespace sweep

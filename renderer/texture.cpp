@@ -1,0 +1,87 @@
+#include "renderer/texture.h"
+
+namespace sweep {
+namespace {
+
+class ConstantTexture final : public SpectrumTexture {
+ public:
+  explicit ConstantTexture(SpectrumPtr s) : s_(std::move(s)) {}
+  SampledSpectrum evaluate(const TextureContext&, const SampledWavelengths& w) const override { return s_->sample(w); }
+  float max_value() const override { return s_->max_value(); }
+ private:
+  SpectrumPtr s_;
+};
+
+Vec3 rgb_from(const json& v, Params& owner, const std::string& key) {
+  if (!v.is_array() || v.size() != 3) owner.fail(key, "expected [r, g, b]");
+  Vec3 c;
+  for (int i = 0; i < 3; ++i) {
+    if (!v[i].is_number()) owner.fail(key, "expected [r, g, b] numbers");
+    c[i] = v[i].get<float>();
+    if (!std::isfinite(c[i]) || c[i] < 0) owner.fail(key, "colour components must be finite and >= 0");
+  }
+  return c;
+}
+
+}  // namespace
+
+TexturePtr make_constant_texture(SpectrumPtr s) { return std::make_shared<ConstantTexture>(std::move(s)); }
+
+SpectrumPtr parse_spectrum(Params& owner, const std::string& key, SpectrumKind kind) {
+  const json& v = owner.get_json(key);
+  auto check_albedo = [&](Vec3 c) {
+    if (kind == SpectrumKind::Albedo && (c.x > 1 || c.y > 1 || c.z > 1))
+      owner.fail(key, "a reflectance must lie in [0, 1]");
+  };
+  auto from_rgb = [&](Vec3 c) {
+    check_albedo(c);
+    switch (kind) {
+      case SpectrumKind::Albedo: return make_rgb_albedo(c);
+      case SpectrumKind::Unbounded: return make_rgb_unbounded(c);
+      default: return make_rgb_illuminant(c);
+    }
+  };
+  if (v.is_number()) {
+    float c = v.get<float>();
+    if (!std::isfinite(c) || c < 0) owner.fail(key, "must be finite and >= 0");
+    check_albedo({c, c, c});
+    return kind == SpectrumKind::Illuminant ? make_d65(c) : make_constant_spectrum(c);
+  }
+  if (v.is_array()) return from_rgb(rgb_from(v, owner, key));
+  if (!v.is_object()) owner.fail(key, "expected a number, [r, g, b] or a spectrum object");
+  Params p(v, owner.file(), owner.path_of(key));
+  SpectrumPtr s;
+  if (p.has("rgb")) {
+    Vec3 c = rgb_from(p.get_json("rgb"), p, "rgb") * p.get_float("scale", 1.0, Range::non_negative());
+    s = from_rgb(c);
+  } else if (p.has("blackbody")) {
+    if (kind == SpectrumKind::Albedo) p.fail("blackbody", "a reflectance cannot be a blackbody");
+    s = make_blackbody(p.get_float("blackbody", {}, Range::positive()), p.get_float("scale", 1.0, Range::non_negative()));
+  } else if (p.has("d65")) {
+    if (kind == SpectrumKind::Albedo) p.fail("d65", "a reflectance cannot be an illuminant");
+    s = make_d65(p.get_float("d65", {}, Range::non_negative()));
+  } else if (p.has("spectrum")) {
+    const json& pts = p.get_json("spectrum");
+    std::vector<float> nm, val;
+    if (!pts.is_array() || pts.size() < 2) p.fail("spectrum", "expected at least two [nm, value] pairs");
+    for (auto& q : pts) {
+      if (!q.is_array() || q.size() != 2 || !q[0].is_number() || !q[1].is_number())
+        p.fail("spectrum", "expected [nm, value] pairs");
+      if (!nm.empty() && q[0].get<float>() <= nm.back()) p.fail("spectrum", "wavelengths must increase");
+      nm.push_back(q[0].get<float>());
+      val.push_back(q[1].get<float>());
+      if (val.back() < 0 || (kind == SpectrumKind::Albedo && val.back() > 1)) p.fail("spectrum", "value out of range");
+    }
+    s = make_piecewise_linear(nm, val);
+  } else {
+    p.fail("expected one of rgb, blackbody, d65, spectrum");
+  }
+  p.check_unused();
+  return s;
+}
+
+TexturePtr parse_spectrum_texture(Params& owner, const std::string& key, SpectrumKind kind) {
+  return make_constant_texture(parse_spectrum(owner, key, kind));
+}
+
+}  // namespace sweep

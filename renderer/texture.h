@@ -1,0 +1,40 @@
+// Spectral textures: what a material parameter evaluates to at a shading point. Constant spectra
+// for now; image and procedural textures plug in here (one file each) without touching materials.
+#pragma once
+#include <memory>
+
+#include "renderer/params.h"
+#include "renderer/registry.h"
+#include "renderer/spectrum.h"
+
+namespace sweep {
+
+struct TextureContext {
+  Vec3 p;
+  Vec2 uv;
+};
+
+class SpectrumTexture {
+ public:
+  virtual ~SpectrumTexture() = default;
+  virtual SampledSpectrum evaluate(const TextureContext& ctx, const SampledWavelengths& w) const = 0;
+  // An upper bound of the value over all points and wavelengths (for light powers, sanity checks).
+  virtual float max_value() const = 0;
+};
+using TexturePtr = std::shared_ptr<const SpectrumTexture>;
+
+enum class SpectrumKind { Albedo, Unbounded, Illuminant };
+
+// Parses a spectrum value of a scene file:
+//   number                 constant spectrum (for Illuminant: that times D65, Y-normalised)
+//   [r, g, b]              linear sRGB, upsampled (Jakob-Hanika); an illuminant is then times D65
+//   {"rgb": [r,g,b], "scale": s}
+//   {"blackbody": kelvin, "scale": s}      Y-normalised Planck spectrum
+//   {"d65": s}                             Y-normalised D65 times s
+//   {"spectrum": [[nm, v], ...]}           piecewise linear
+// Albedo values must lie in [0, 1].
+SpectrumPtr parse_spectrum(Params& owner, const std::string& key, SpectrumKind kind);
+TexturePtr parse_spectrum_texture(Params& owner, const std::string& key, SpectrumKind kind);
+TexturePtr make_constant_texture(SpectrumPtr s);
+
+}  // namespace sweep
