@@ -22,9 +22,16 @@ int main(int argc, char** argv) {
   }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitBadInput;
+    // One line, like every other input error (CLI11 would add a second line of advice).
+    std::fprintf(stderr, "sweep: error: %s (see sweep --help)\n", e.what());
+    return kExitBadInput;
   }
   try {
     for (auto& [sub, action] : actions)

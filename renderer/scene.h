@@ -50,7 +50,7 @@ struct Scene {
 // Sets a scene value by its path: "camera.fov=30", "objects[1].motion.velocity=[1,0,0]",
 // "objects.1.name=fish". The value is JSON if it parses as JSON, else a string. Throws InputError
 // for a path that does not exist up to its last element.
-void apply_override(json& scene, const std::string& assignment);
+void apply_override(json& scene, const std::string& assignment, const std::string& file = "");
 
 // Reads, overrides and loads a scene file. Errors name the file and the JSON path.
 std::unique_ptr<Scene> load_scene(const std::string& path, const std::vector<std::string>& overrides = {});

@@ -52,9 +52,10 @@ FilmSettings parse_film(Params& p) {
 
 }  // namespace
 
-void apply_override(json& scene, const std::string& assignment) {
+void apply_override(json& scene, const std::string& assignment, const std::string& file) {
+  const std::string where = file.empty() ? "" : file + ": ";
   auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0) throw InputError("--set " + assignment + ": expected PATH=VALUE");
+  if (eq == std::string::npos || eq == 0) throw InputError(where + "--set " + assignment + ": expected PATH=VALUE");
   std::string path = assignment.substr(0, eq), value = assignment.substr(eq + 1);
   // Split "a.b[2].c" or "a.b.2.c" into keys.
   std::vector<std::string> keys;
@@ -68,7 +69,7 @@ void apply_override(json& scene, const std::string& assignment) {
     }
   }
   if (!cur.empty()) keys.push_back(cur);
-  if (keys.empty()) throw InputError("--set " + assignment + ": empty path");
+  if (keys.empty()) throw InputError(where + "--set " + assignment + ": empty path");
   json* node = &scene;
   std::string walked;
   for (size_t i = 0; i < keys.size(); ++i) {
@@ -79,13 +80,13 @@ void apply_override(json& scene, const std::string& assignment) {
       char* end = nullptr;
       long idx = std::strtol(k.c_str(), &end, 10);
       if (*end || idx < 0 || size_t(idx) >= node->size())
-        throw InputError("--set " + assignment + ": " + walked + ": no such array element");
+        throw InputError(where + "--set " + assignment + ": " + walked + ": no such array element");
       node = &(*node)[size_t(idx)];
     } else if (node->is_object()) {
       if (!node->contains(k) && !last) (*node)[k] = json::object();  // create intermediate objects
       node = &(*node)[k];
     } else {
-      throw InputError("--set " + assignment + ": " + walked + ": parent is not an object or array");
+      throw InputError(where + "--set " + assignment + ": " + walked + ": parent is not an object or array");
     }
   }
   json v;
@@ -110,7 +111,7 @@ std::unique_ptr<Scene> load_scene(const std::string& path, const std::vector<std
     auto pos = msg.find("parse error");
     throw InputError(path + ": invalid JSON: " + (pos == std::string::npos ? msg : msg.substr(pos)));
   }
-  for (auto& o : overrides) apply_override(j, o);
+  for (auto& o : overrides) apply_override(j, o, path);
   return load_scene_json(std::move(j), path);
 }
 

@@ -9,7 +9,7 @@
 
 using namespace sweep;
 
-TEST_CASE("permutation_element is a permutation of [0, n)", "[sampler]") {
+TEST_CASE("permutation_element is a permutation of 0..n-1", "[sampler]") {
   for (uint32_t n : {1u, 2u, 7u, 16u, 100u, 1000u}) {
     std::set<uint32_t> seen;
     for (uint32_t i = 0; i < n; ++i) seen.insert(permutation_element(i, n, 12345u + n));

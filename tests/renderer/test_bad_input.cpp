@@ -1,0 +1,87 @@
+// Bad input: each malformed scene or flag gives a one-line error naming the file and the JSON path
+// (or the flag), exit code 2, and no output file.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "tests/support/scenes.h"
+
+using namespace sweep;
+using namespace sweep::test;
+
+namespace {
+
+const char* kGood = R"({
+  "film": {"resolution": [8, 8]},
+  "camera": {"type": "thin_lens", "fov": 40, "aperture_radius": 0.01, "focus_distance": 2},
+  "materials": {"grey": {"type": "diffuse", "reflectance": [0.5, 0.5, 0.5]}},
+  "objects": [
+    {"name": "ball", "shape": {"type": "sphere", "center": [0, 0, -2], "radius": 0.5}, "material": "grey"},
+    {"name": "lamp", "shape": {"type": "quad", "corner": [-1, 2, -3], "edge1": [2, 0, 0], "edge2": [0, 0, 2]},
+     "emission": {"radiance": [5, 5, 5]}}
+  ]
+})";
+
+struct Case {
+  const char* what;
+  std::string scene;    // scene text ("" = the good scene)
+  std::string args;     // extra CLI arguments
+  std::string expect;   // substring the error must contain (the JSON path or flag)
+};
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  auto p = s.find(from);
+  REQUIRE(p != std::string::npos);
+  return s.replace(p, from.size(), to);
+}
+
+}  // namespace
+
+TEST_CASE("the good scene of the bad-input table renders", "[badinput][cli]") {
+  std::string dir = temp_dir("good");
+  std::ofstream(dir + "/s.json") << kGood;
+  auto r = run_sweep("render " + dir + "/s.json -o " + dir + "/out.exr --quiet");
+  CHECK(r.exit_code == 0);
+  CHECK(std::filesystem::exists(dir + "/out.exr"));
+  CHECK(std::filesystem::exists(dir + "/out.png"));
+}
+
+TEST_CASE("malformed scenes and flags: one-line error, exit code 2, no output", "[badinput][cli]") {
+  std::string g = kGood;
+  const std::vector<Case> cases = {
+      {"invalid JSON", replace(g, "\"film\"", "film"), "", "invalid JSON"},
+      {"unknown top-level key", replace(g, "\"film\"", "\"flim\": {}, \"film\""), "", "flim: unknown key"},
+      {"misspelt camera key", replace(g, "\"fov\"", "\"fvo\""), "", "camera.fvo: unknown key"},
+      {"wrong type", replace(g, "\"fov\": 40", "\"fov\": \"wide\""), "", "camera.fov: expected a number"},
+      {"negative radius", replace(g, "\"radius\": 0.5", "\"radius\": -0.5"), "", "objects[0].shape.radius"},
+      {"albedo above 1", replace(g, "[0.5, 0.5, 0.5]", "[1.5, 0.5, 0.5]"), "", "materials.grey.reflectance"},
+      {"unknown material name", replace(g, "\"material\": \"grey\"", "\"material\": \"gray\""), "", "objects[0].material"},
+      {"unknown camera type", replace(g, "\"thin_lens\"", "\"fisheye\""), "", "camera.type"},
+      {"unknown bokeh", replace(g, "\"focus_distance\": 2", "\"focus_distance\": 2, \"bokeh\": {\"type\": \"heart\"}"), "", "camera.bokeh.type"},
+      {"zero resolution", replace(g, "[8, 8]", "[0, 8]"), "", "film.resolution"},
+      {"missing OBJ file", replace(g, "{\"type\": \"sphere\", \"center\": [0, 0, -2], \"radius\": 0.5}", "{\"type\": \"obj\", \"file\": \"nowhere.obj\"}"), "", "objects[0].shape.file: file not found"},
+      {"missing environment map", replace(g, "\"objects\"", "\"lights\": [{\"type\": \"environment_map\", \"file\": \"sky.exr\"}], \"objects\""), "", "lights[0].file"},
+      {"bad motion", replace(g, "\"material\": \"grey\"}", "\"material\": \"grey\", \"motion\": {\"speed\": 3}}"), "", "objects[0].motion"},
+      {"NaN through --set", "", "--set camera.fov=nan", "camera.fov: expected a number"},
+      {"--set into a missing array element", "", "--set objects[7].name=x", "objects.7"},
+      {"negative spp", "", "--spp -3", "--spp"},
+      {"missing scene file", "MISSING", "", "cannot open scene file"},
+  };
+  for (const auto& c : cases) {
+    std::string dir = temp_dir("bad");
+    std::string scene = dir + "/scene.json";
+    if (c.scene != "MISSING") std::ofstream(scene) << (c.scene.empty() ? g : c.scene);
+    auto r = run_sweep("render " + scene + " -o " + dir + "/out.exr --quiet " + c.args);
+    INFO(c.what << ": exit " << r.exit_code << ", stderr: " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find(c.expect) != std::string::npos);
+    // One line: the message and its newline.
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    if (c.args.find("--spp") == std::string::npos && c.scene != "MISSING") CHECK(r.err.find("scene.json") != std::string::npos);
+    // Nothing written, not even a temporary.
+    int files = 0;
+    for (auto& e : std::filesystem::directory_iterator(dir)) files += e.path().filename() != "scene.json";
+    CHECK(files == 0);
+  }
+}

@@ -1,0 +1,134 @@
+// Colour: the CIE tables against their known integrals, the RGB → spectrum → RGB round trip under
+// the colour space's white illuminant, the build-time coefficient table against a refit, and the
+// output colour spaces' white points.
+#include <catch2/catch.hpp>
+
+#include "renderer/color.h"
+#include "renderer/rgb2spec_fit.h"
+#include "renderer/rgb_to_spectrum.h"
+#include "renderer/spectral_tables.h"
+#include "renderer/spectrum.h"
+
+using namespace sweep;
+
+namespace {
+// XYZ of `s` under D65 by the trapezoid rule on a 1 nm grid (independent of the 5 nm sums the
+// renderer uses), normalised so the perfect reflector has Y = 1.
+Vec3 reflect_d65_xyz(const Spectrum& s) {
+  double X = 0, Y = 0, Z = 0, N = 0;
+  for (int l = 360; l <= 830; ++l) {
+    double w = (l == 360 || l == 830) ? 0.5 : 1.0, e = cie_d65(float(l)) * w, v = s.value(float(l));
+    X += v * e * cie_x(float(l));
+    Y += v * e * cie_y(float(l));
+    Z += v * e * cie_z(float(l));
+    N += e * cie_y(float(l));
+  }
+  return {float(X / N), float(Y / N), float(Z / N)};
+}
+}  // namespace
+
+TEST_CASE("CIE 1931 tables integrate to their known sums", "[color]") {
+  // The CIE 1931 2° functions are normalised to equal areas: each integrates to 106.857 (at 1 nm;
+  // the 5 nm table gives the same to 0.05 %). A misread or shifted table changes these by percents.
+  double sx = 0, sy = 0, sz = 0;
+  for (int i = 0; i < 95; ++i) {
+    double w = (i == 0 || i == 94) ? 2.5 : 5.0;
+    sx += kCieX[i] * w;
+    sy += kCieY[i] * w;
+    sz += kCieZ[i] * w;
+  }
+  CHECK(sy == Approx(106.857).epsilon(5e-4));
+  CHECK(sx == Approx(106.857).epsilon(1e-3));
+  CHECK(sz == Approx(106.857).epsilon(1.5e-3));
+  CHECK(cie_y_integral() == Approx(sy));
+  // D65's chromaticity (0.31272, 0.32903) to 3e-4.
+  auto d65 = make_d65(1);
+  double X = 0, Y = 0, Z = 0;
+  for (int i = 0; i < 95; ++i) {
+    float l = 360.f + 5 * i;
+    X += d65->value(l) * kCieX[i];
+    Y += d65->value(l) * kCieY[i];
+    Z += d65->value(l) * kCieZ[i];
+  }
+  CHECK(X / (X + Y + Z) == Approx(0.31272).margin(3e-4));
+  CHECK(Y / (X + Y + Z) == Approx(0.32903).margin(3e-4));
+  CHECK(spectrum_to_y(*d65) == Approx(1.0).epsilon(1e-6));
+}
+
+TEST_CASE("RGB albedo round trip: upsampled, lit by D65, back to the same linear sRGB", "[color]") {
+  // Tolerance 0.01 per component: the table is fitted to CIELAB ΔE < 1e-3 at its nodes; between
+  // nodes the trilinear interpolation of coefficients (32³ table) adds up to ~0.005 in linear RGB,
+  // the 1 nm vs 5 nm quadrature another ~0.001. Out-of-gamut-ish saturated colours are the worst.
+  const Vec3 cases[] = {{0.73f, 0.73f, 0.73f}, {0.63f, 0.065f, 0.05f}, {0.14f, 0.45f, 0.091f}, {0.1f, 0.2f, 0.7f},
+                        {0.9f, 0.5f, 0.1f},    {0.02f, 0.02f, 0.3f},   {0.5f, 0.9f, 0.8f},    {0.33f, 0.12f, 0.61f},
+                        {1.f, 1.f, 1.f},       {0.f, 0.f, 0.f},        {0.8f, 0.05f, 0.6f}};
+  double worst = 0;
+  for (Vec3 rgb : cases) {
+    auto s = make_rgb_albedo(rgb);
+    Vec3 back = xyz_to_rgb(ColorSpace::LinearSrgb, reflect_d65_xyz(*s));
+    for (int k = 0; k < 3; ++k) {
+      INFO("rgb " << rgb.x << "," << rgb.y << "," << rgb.z << " -> " << back.x << "," << back.y << "," << back.z);
+      CHECK(std::abs(back[k] - rgb[k]) < 0.01);
+      worst = std::max(worst, double(std::abs(back[k] - rgb[k])));
+    }
+    // A reflectance spectrum stays within [0, 1].
+    CHECK(s->max_value() <= 1.0f + 1e-6f);
+  }
+  WARN("worst round-trip error " << worst);
+  // Grey is represented exactly by a constant spectrum.
+  auto g = make_rgb_albedo({0.3f, 0.3f, 0.3f});
+  CHECK(g->value(400) == Approx(0.3f).epsilon(1e-5));
+  CHECK(g->value(700) == Approx(0.3f).epsilon(1e-5));
+}
+
+TEST_CASE("the build-time RGB-to-spectrum table matches a refit of one of its columns", "[color]") {
+  ColorMatching cm;
+  for (int i = 0; i < 95; ++i) {
+    cm.x.push_back(kCieX[i]);
+    cm.y.push_back(kCieY[i]);
+    cm.z.push_back(kCieZ[i]);
+    cm.illuminant.push_back(kCieD65[i]);
+  }
+  const int res = kRgb2SpecRes;
+  std::vector<float> mine(size_t(3) * res * res * res * 3, 0.f);
+  // Two columns in different max-channel slices. The fit is deterministic, but where the CIELAB
+  // residual is flat (near black, where many coefficient triples give the same colour) rounding
+  // differences between the generator's and this build can move the coefficients a little; what
+  // must agree is the spectrum they define: to 1e-4 in reflectance at every wavelength.
+  for (auto [l, xi, yi] : {std::tuple{0, 7, 20}, std::tuple{2, res - 1, 3}}) {
+    fit_rgb2spec_column(cm, res, l, xi, yi, mine.data());
+    for (int zi = 0; zi < res; ++zi) {
+      size_t i = (((size_t(l) * res + zi) * res + yi) * res + xi) * 3;
+      SigmoidPolynomial a{mine[i], mine[i + 1], mine[i + 2]}, b{kRgb2SpecData[i], kRgb2SpecData[i + 1], kRgb2SpecData[i + 2]};
+      double worst = 0;
+      for (int lam = 360; lam <= 830; lam += 5) worst = std::max(worst, double(std::abs(a(float(lam)) - b(float(lam)))));
+      INFO("column l=" << l << " x=" << xi << " y=" << yi << " z=" << zi);
+      // The black node (z = 0) is approached only asymptotically (the sigmoid never reaches 0), so
+      // both fits stop at some reflectance below 1e-3 there.
+      CHECK(worst < (zi == 0 ? 1e-3 : 1e-4));
+    }
+    // And each refitted node reproduces its RGB to ΔE-level accuracy.
+    for (int zi : {res / 2, res - 1}) {
+      auto rgb = rgb2spec_cell_rgb(l, xi, yi, zi, res);
+      size_t i = (((size_t(l) * res + zi) * res + yi) * res + xi) * 3;
+      auto back = reflectance_to_srgb(cm, {mine[i], mine[i + 1], mine[i + 2]});
+      for (int k = 0; k < 3; ++k) CHECK(back[k] == Approx(rgb[k]).margin(2e-3));
+    }
+  }
+}
+
+TEST_CASE("output colour spaces map the D65 white to (1, 1, 1)", "[color]") {
+  Vec3 white{0.95047f, 1.f, 1.08883f};
+  for (ColorSpace cs : {ColorSpace::LinearSrgb, ColorSpace::AcesCg}) {
+    Vec3 rgb = xyz_to_rgb(cs, white);
+    // ACEScg's white is D60: Bradford adaptation maps D65 onto it, so white stays (1,1,1) to 1e-3.
+    CHECK(rgb.x == Approx(1).margin(2e-3));
+    CHECK(rgb.y == Approx(1).margin(2e-3));
+    CHECK(rgb.z == Approx(1).margin(2e-3));
+  }
+  // sRGB red primary in ACEScg (a published value: 0.6131, 0.0702, 0.0206).
+  Vec3 red = xyz_to_rgb(ColorSpace::AcesCg, srgb_to_xyz({1, 0, 0}));
+  CHECK(red.x == Approx(0.6131).margin(2e-3));
+  CHECK(red.y == Approx(0.0702).margin(2e-3));
+  CHECK(red.z == Approx(0.0206).margin(2e-3));
+}
