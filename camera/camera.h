@@ -43,6 +43,13 @@ class Camera {
   virtual json describe_point(Vec3 p, Vec3 v) const { return json::object(); }
   // World-to-camera transform (for depth AOVs, labels and analysis).
   virtual const Affine& world_to_camera() const = 0;
+  // The inverse of describe_point for cameras with the paper's dictionary: the world position and
+  // velocity of a point imaged at `raster` (at the exposure centre) with slope s and image motion
+  // m (raster pixels/s, y down). nullopt for cameras without that dictionary.
+  struct Placement {
+    Vec3 position, velocity;
+  };
+  virtual std::optional<Placement> place(double s, Vec2 m, Vec2 raster) const { return std::nullopt; }
 };
 
 using CameraRegistry = Registry<Camera, Params&, const FilmGeometry&>;

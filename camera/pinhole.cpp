@@ -15,16 +15,14 @@ class Pinhole final : public Camera {
     T_ = parse_exposure(p);
   }
   std::optional<CameraRay> generate_ray(const CameraSample& s) const override {
-    Vec3 d = g_.film_direction(s.film, g_.k);
+    Vec3 d = g_.film_direction(s.film, g_.k_at(g_.focal_length));
     Ray r{c2w_.point({0, 0, 0}), normalize(c2w_.vector(d)), std::numeric_limits<float>::infinity(), s.time};
     return CameraRay{r, 1.f};
   }
   float exposure() const override { return T_; }
   json describe() const override {
-    json j = g_.describe();
-    j.erase("aperture_radius");
-    j.erase("focus_distance");
-    j["type"] = "pinhole";
+    json j = {{"type", "pinhole"}, {"pixel_scale", g_.k_at(g_.focal_length)}};
+    if (g_.focal_length > 0) j["focal_length"] = g_.focal_length;
     j["exposure"] = T_;
     j["camera_to_world"] = c2w_.m;
     return j;

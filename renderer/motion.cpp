@@ -11,9 +11,26 @@ Affine Motion::at(float t) const {
 
 Vec3 Motion::velocity(Vec3 p, float exposure) const {
   if (is_static() || exposure <= 0) return {0, 0, 0};
-  // Central difference over a short interval around the centre (exact for linear motion).
-  const float h = 1e-3f;
-  return (at(0.5f + h).point(p) - at(0.5f - h).point(p)) / (2 * h * exposure);
+  // Central difference over half a time step either side of the exposure centre, in double: exact
+  // for linear motion (two steps: the whole exposure), and free of the cancellation a tiny step
+  // would suffer in float.
+  const double h = 0.5 / double(steps_.size() - 1);
+  auto point_at = [&](double t) {
+    double f = t * double(steps_.size() - 1);
+    size_t i = std::min(size_t(f), steps_.size() - 2);
+    double a = f - double(i);
+    const auto &m0 = steps_[i].m, &m1 = steps_[i + 1].m;
+    std::array<double, 3> r{};
+    for (int row = 0; row < 3; ++row) {
+      double v0 = m0[row * 4] * p.x + m0[row * 4 + 1] * p.y + m0[row * 4 + 2] * p.z + m0[row * 4 + 3];
+      double v1 = m1[row * 4] * p.x + m1[row * 4 + 1] * p.y + m1[row * 4 + 2] * p.z + m1[row * 4 + 3];
+      r[row] = (1 - a) * v0 + a * v1;
+    }
+    return r;
+  };
+  auto a = point_at(0.5 - h), b = point_at(0.5 + h);
+  double dt = 2 * h * exposure;
+  return {float((b[0] - a[0]) / dt), float((b[1] - a[1]) / dt), float((b[2] - a[2]) / dt)};
 }
 
 Affine parse_transform(const json& list, Params& owner, const std::string& key) {

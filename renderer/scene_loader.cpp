@@ -176,6 +176,21 @@ std::unique_ptr<Scene> load_scene_json(json j, const std::string& file) {
     Params sp = op.child("shape");
     ShapePtr shape = make_shape(sp);
     o.motion = parse_motion(op, T);
+    if (op.has("placement")) {
+      // Position and velocity in the paper's units, resolved by the camera's dictionary.
+      if (op.has("motion")) op.fail("placement", "cannot be combined with motion (placement sets the velocity)");
+      Params pl = op.child("placement");
+      double s_slope = pl.get_number("s", 0.0);
+      Vec2 m = pl.get_vec2("m", Vec2{0, 0});
+      Vec2 raster = pl.get_vec2("raster", Vec2{0.5f * scene->film.width, 0.5f * scene->film.height});
+      pl.check_unused();
+      auto placed = scene->camera->place(s_slope, m, raster);
+      if (!placed) op.fail("placement", "needs a camera with the paper's dictionary (focus_sweep or thin_lens) and a point in front of it");
+      const Affine base = o.motion.steps()[0];
+      Vec3 P = placed->position, V = placed->velocity;
+      if (V == Vec3{0, 0, 0}) o.motion = Motion(Affine::translate(P) * base);
+      else o.motion = Motion({Affine::translate(P - V * (T / 2)) * base, Affine::translate(P + V * (T / 2)) * base});
+    }
     if (o.motion.is_static()) {
       if (auto baked = shape->transformed(o.motion.steps()[0])) {
         o.shape = baked;
