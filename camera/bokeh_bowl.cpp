@@ -1,0 +1,35 @@
+// Bokeh "bowl": the paper's ideal bowl B(r) ∝ 1/√(1 − r²) (Eq. 11 in unit-disc coordinates), whose
+// 2D Fourier transform is a sinc, making the focus-sweep MTF independent of depth and motion for
+// an infinite exposure. No parameters.
+// Normalised density 1/(2π√(1 − r²)); radial CDF F(r) = 1 − √(1 − r²), so the exact sampler is
+// r = √(ξ(2 − ξ)). No light is lost (the light is redistributed): efficiency 1.
+#include "camera/bokeh.h"
+
+namespace sweep {
+namespace {
+
+class BowlBokeh final : public Bokeh {
+ public:
+  std::string name() const override { return "bowl"; }
+  BokehSample sample(Vec2 u) const override {
+    float r = std::sqrt(std::max(0.f, u.x * (2 - u.x))), phi = 2 * kPi * u.y;
+    return {{r * std::cos(phi), r * std::sin(phi)}, 1.f};
+  }
+  double density(Vec2 p) const override {
+    double r2 = double(p.x) * p.x + double(p.y) * p.y;
+    // The rim itself (r = 1) carries infinite density; report it as such rather than as zero.
+    if (r2 > 1) return 0;
+    return r2 == 1 ? std::numeric_limits<double>::infinity() : 1 / (2 * kPiD * std::sqrt(1 - r2));
+  }
+  double efficiency() const override { return 1; }
+  bool radially_symmetric() const override { return true; }
+  double radial_cdf(double r) const override {
+    r = std::clamp(r, 0.0, 1.0);
+    return 1 - std::sqrt(1 - r * r);
+  }
+};
+
+BokehRegistry::Registration reg("bowl", [](Params&) { return std::make_unique<BowlBokeh>(); });
+
+}  // namespace
+}  // namespace sweep
