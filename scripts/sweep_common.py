@@ -1,0 +1,71 @@
+"""Helpers shared by the figure scripts: locating the sweep binary, running it, reading EXRs.
+
+Debian's numpy/matplotlib import only under /usr/bin/python3. EXRs are read by converting them to
+FITS with oiiotool (openimageio-tools, already a build dependency): a trivial float format.
+"""
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+
+def sweep_binary():
+    return os.environ.get("SWEEP", os.path.join(ROOT, "build", "sweep"))
+
+
+def run_sweep(*args, capture=False):
+    cmd = [sweep_binary()] + [str(a) for a in args]
+    r = subprocess.run(cmd, check=False, capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit("command failed (%d): %s\n%s" % (r.returncode, " ".join(cmd), r.stderr))
+    return r.stdout if capture else None
+
+
+def read_fits(path):
+    """Single-image FITS as OIIO writes it: 2880-byte header blocks, big-endian float32 data."""
+    with open(path, "rb") as f:
+        raw = f.read()
+    cards, pos = {}, 0
+    while True:
+        block = raw[pos:pos + 2880].decode("ascii")
+        pos += 2880
+        done = False
+        for i in range(0, 2880, 80):
+            card = block[i:i + 80]
+            key = card[:8].strip()
+            if key == "END":
+                done = True
+                break
+            if card[8:10] == "= ":
+                cards[key] = card[10:].split("/")[0].strip()
+        if done:
+            break
+    w, h, bitpix = int(cards["NAXIS1"]), int(cards["NAXIS2"]), int(cards["BITPIX"])
+    assert bitpix == -32, "expected float32 FITS"
+    data = np.frombuffer(raw, dtype=">f4", count=w * h, offset=pos).reshape(h, w)
+    return data.astype(np.float64)
+
+
+def read_exr_y(path):
+    """The Y channel of an EXR as a (rows, columns) array, top row first."""
+    with tempfile.TemporaryDirectory() as d:
+        fits = os.path.join(d, "y.fits")
+        subprocess.run(["oiiotool", path, "--ch", "Y", "-d", "float", "-o", fits], check=True)
+        img = read_fits(fits)
+    return img if FITS_TOP_ROW_FIRST else np.flipud(img)
+
+
+# OIIO's FITS writer stores rows bottom-up, as FITS convention has it (checked against a PSF whose
+# sharp end lies below the centre).
+FITS_TOP_ROW_FIRST = False
+
+
+def out_dir(default="figures"):
+    d = os.environ.get("OUT", os.path.join(ROOT, default))
+    os.makedirs(d, exist_ok=True)
+    return d
