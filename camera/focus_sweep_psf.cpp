@@ -18,7 +18,9 @@ namespace {
 constexpr int kMaxChunks = 32;
 constexpr size_t kMaxChunkBytes = size_t(256) << 20;  // all chunk buffers together
 
-double bokeh_radius(const PsfParams& p, double t) { return 0.5 * p.A * std::abs(p.w * t - p.s); }
+// Signed: negative on the far side of focus, where the bokeh is point-reflected (x = (wt − s)u in the
+// paper's Eq. 3). Only non-radial bokehs can tell.
+double signed_bokeh_radius(const PsfParams& p, double t) { return 0.5 * p.A * (p.w * t - p.s); }
 
 // Adds one instantaneous bokeh (centre c, radius rho pixels, total mass `weight`) into `acc`.
 class StepDepositor {
@@ -27,7 +29,8 @@ class StepDepositor {
     if (p.bokeh->radially_symmetric()) annuli_ = std::make_unique<RadialAnnuli>(*p.bokeh);
   }
 
-  void deposit(double cx, double cy, double rho, double weight, std::vector<double>& acc) const {
+  void deposit(double cx, double cy, double signed_rho, double weight, std::vector<double>& acc) const {
+    double rho = std::abs(signed_rho);
     // Pixel index range touched: pixel i spans [i − ox − ½, i − ox + ½].
     int i0 = std::max(0, int(std::floor(cx - rho + ox_ + 0.5)));
     int i1 = std::min(p_.width - 1, int(std::floor(cx + rho + ox_ + 0.5)));
@@ -48,19 +51,20 @@ class StepDepositor {
         }
       return;
     }
-    deposit_point_sampled(cx, cy, rho, weight, i0, i1, j0, j1, acc);
+    deposit_point_sampled(cx, cy, signed_rho, weight, i0, i1, j0, j1, acc);
   }
 
  private:
   // Non-radial bokehs: the density at k × k points per pixel. When the whole bokeh lies inside the
   // grid the step is rescaled to its exact mass, which removes the point-sampling mass error; a
   // bokeh too small to hit any sample becomes a delta at its centre.
-  void deposit_point_sampled(double cx, double cy, double rho, double weight, int i0, int i1, int j0, int j1,
+  void deposit_point_sampled(double cx, double cy, double signed_rho, double weight, int i0, int i1, int j0, int j1,
                              std::vector<double>& acc) const {
     int k = p_.supersample;
+    double rho = std::abs(signed_rho);
     int nx = i1 - i0 + 1, ny = j1 - j0 + 1;
     std::vector<double> patch(size_t(nx) * ny, 0.0);
-    double sum = 0, inv = 1 / rho, cell = 1.0 / (k * k) * inv * inv;
+    double sum = 0, inv = 1 / signed_rho, cell = 1.0 / (k * k) * inv * inv;
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) {
         double m = 0;
@@ -142,7 +146,7 @@ Image render_psf(const PsfParams& p) {
     size_t s0 = steps.size() * c / chunks, s1 = steps.size() * (c + 1) / chunks;
     for (size_t k = s0; k < s1; ++k) {
       double t = steps[k].t;
-      depositor.deposit(p.m.x * t, p.m.y * t, bokeh_radius(p, t), steps[k].weight, acc[c]);
+      depositor.deposit(p.m.x * t, p.m.y * t, signed_bokeh_radius(p, t), steps[k].weight, acc[c]);
     }
   });
   Image img(p.width, p.height, {"Y"});

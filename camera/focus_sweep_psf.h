@@ -1,6 +1,7 @@
 // The analytic focus-sweep PSF (spec "The analytic PSF", paper Eq. 3/15 with the bokeh centre at
 // +m·t):  φ_{s,m}(x) = (1/T) ∫_{−T/2}^{T/2} ψ_{A|wt−s|}(x − m·t) dt,
-// ψ_b the unit-volume bokeh of diameter b pixels. Units are the paper's: A in pixels per unit slope,
+// ψ_b the unit-volume bokeh of diameter b pixels, point-reflected where wt − s < 0 (the paper's
+// x = (wt − s)u; the spec's |wt − s| is silent on it, and only non-radial bokehs can tell). Units are the paper's: A in pixels per unit slope,
 // w in slope per second, T in seconds, s a slope, m in pixels per second.
 //
 // Pixel grid: pixel (i, j) has its centre at x = (i − width/2, j − height/2) in pixels (integer

@@ -1,0 +1,72 @@
+#include "camera/otf.h"
+
+#include <cmath>
+
+namespace sweep {
+namespace {
+
+constexpr double kGLx[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
+                            0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
+constexpr double kGLw[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
+                            0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
+
+double max_radius(const OtfSetup& s) { return 0.5 * s.A * (std::abs(s.w) * s.T / 2 + s.s_max); }
+
+}  // namespace
+
+FocusSweepOtf::FocusSweepOtf(std::shared_ptr<const Bokeh> b, const OtfSetup& setup)
+    : bokeh_(std::move(b)), setup_(setup), transform_(*bokeh_, setup.angle, max_radius(setup) * setup.f + 0.1) {}
+
+double FocusSweepOtf::volume() const { return setup_.T * bokeh_->efficiency() * kPiD * setup_.A * setup_.A / 4; }
+
+std::complex<double> FocusSweepOtf::normalised(double s, double m_par) const {
+  const auto& p = setup_;
+  double a = -p.T / 2, b = p.T / 2;
+  // The integrand oscillates with period 2/(A|w||f|) in t through the bokeh transform and 1/|m_par f|
+  // through the phase; 8-point Gauss-Legendre panels of a quarter period keep the quadrature error
+  // far below 1e-9. |wt − s| has a kink at t = s/w: a panel boundary.
+  double freq = 0.5 * p.A * std::abs(p.w) * p.f + std::abs(m_par) * p.f;  // cycles per second, at most
+  double panel = freq > 0 ? 0.25 / freq : p.T;
+  std::vector<double> breaks{a};
+  if (p.w != 0 && s / p.w > a && s / p.w < b) breaks.push_back(s / p.w);
+  breaks.push_back(b);
+  std::complex<double> sum = 0;
+  for (size_t k = 0; k + 1 < breaks.size(); ++k) {
+    double len = breaks[k + 1] - breaks[k];
+    int n = std::max(1, int(std::ceil(len / panel)));
+    double h = len / n;
+    for (int i = 0; i < n; ++i)
+      for (int g = 0; g < 8; ++g) {
+        double t = breaks[k] + h * (i + 0.5 + 0.5 * kGLx[g]);
+        double rho = 0.5 * p.A * (p.w * t - s);
+        sum += 0.5 * h * kGLw[g] * transform_(rho * p.f) * std::polar(1.0, -2 * kPiD * m_par * p.f * t);
+      }
+  }
+  return sum / p.T;
+}
+
+std::optional<double> mtf2_closed_form(const std::string& bokeh, double A, double w, double f, double m_par) {
+  double edge = 0.5 * A * std::abs(w);
+  if (std::abs(m_par) > edge) return 0.0;
+  if (bokeh == "disc") return A * A / (w * w * f * f) * (1 - 4 * m_par * m_par / (A * A * w * w));
+  if (bokeh == "bowl") return kPiD * kPiD * A * A / (16 * w * w * f * f);
+  return std::nullopt;
+}
+
+double hf_bound(double A, double T, double S, double M, double f) { return 2 * A * A * A * T / (3 * S * M * f * f); }
+
+std::complex<double> pixel_psf_transform(const Image& psf, double fx, double fy) {
+  int ox = psf.width / 2, oy = psf.height / 2;
+  std::complex<double> sum = 0;
+  for (int j = 0; j < psf.height; ++j) {
+    std::complex<double> row = 0;
+    for (int i = 0; i < psf.width; ++i) {
+      double v = psf.at(i, j, 0);
+      if (v != 0) row += v * std::polar(1.0, -2 * kPiD * (fx * (i - ox)));
+    }
+    sum += row * std::polar(1.0, -2 * kPiD * (fy * (j - oy)));
+  }
+  return sum;
+}
+
+}  // namespace sweep
