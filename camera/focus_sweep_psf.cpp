@@ -113,22 +113,44 @@ void validate(const PsfParams& p) {
 
 std::vector<TimeStep> psf_time_steps(const PsfParams& p) {
   double a = -0.5 * p.T, b = 0.5 * p.T;
-  std::vector<double> breaks{a};
-  if (p.w != 0) {
-    double t0 = p.s / p.w;  // zero bokeh diameter: a step boundary, never a midpoint
-    if (t0 > a && t0 < b) breaks.push_back(t0);
-  }
-  breaks.push_back(b);
+  // The instant of zero diameter, clamped into the exposure: steps march away from it in both
+  // directions, so the step pattern is mirrored when (s, m) → (−s, −m) and the symmetries hold.
+  double t0 = p.w != 0 ? std::clamp(p.s / p.w, a, b) : (p.s == 0 ? 0.0 : a);
   // Pixels per second the rim can move: the radius changes at A|w|/2, the centre at |m|.
   double rate = 0.5 * p.A * std::abs(p.w) + length(p.m);
-  int total = p.time_steps > 0 ? p.time_steps
-                               : std::max(16, int(std::ceil(p.T * rate / PsfParams::kAutoStepPixels)));
+  std::vector<std::pair<double, double>> intervals;  // (start, end) with start nearest to focus
+  if (t0 < b) intervals.push_back({t0, b});
+  if (t0 > a) intervals.push_back({t0, a});
+  // Two Gauss-Legendre nodes per step: fourth order where the integrand is smooth in t (its
+  // Fourier transform is, which is what the OTF comparisons see); where a rim crosses a pixel the
+  // pixel's mass has a kink in t and any rule is first order in the step.
+  const double g = 0.5 / std::sqrt(3.0);
   std::vector<TimeStep> steps;
-  for (size_t k = 0; k + 1 < breaks.size(); ++k) {
-    double len = breaks[k + 1] - breaks[k];
-    int n = std::max(1, int(std::lround(total * len / p.T)));
-    double dt = len / n;
-    for (int i = 0; i < n; ++i) steps.push_back({breaks[k] + (i + 0.5) * dt, dt / p.T});
+  auto add = [&](double t_lo, double t_hi) {
+    double mid = 0.5 * (t_lo + t_hi), dt = t_hi - t_lo;
+    steps.push_back({mid - g * dt, 0.5 * dt / p.T});
+    steps.push_back({mid + g * dt, 0.5 * dt / p.T});
+  };
+  for (auto [from, to] : intervals) {
+    double len = std::abs(to - from), dir = to > from ? 1 : -1;
+    if (p.time_steps > 0 || rate == 0) {  // uniform steps, as many as asked (shared by length)
+      int n = p.time_steps > 0 ? std::max(1, int(std::lround(p.time_steps * len / p.T))) : 1;
+      for (int i = 0; i < n; ++i) add(std::min(from + dir * len * i / n, from + dir * len * (i + 1) / n),
+                                      std::max(from + dir * len * i / n, from + dir * len * (i + 1) / n));
+      continue;
+    }
+    // Automatic: the rim moves at most kAutoStepPixels per step for large bokehs and 1/16 of the
+    // radius (at least 1/16 px) for small ones, whose sharp cores dominate the fine detail.
+    double done = 0;
+    while (done < len) {
+      double rho = 0.5 * p.A * std::abs(p.w * (from + dir * done) - p.s);
+      double px = std::clamp(rho / 16, 1.0 / 16, PsfParams::kAutoStepPixels);
+      double dt = std::min(px / rate, len - done);
+      if (len - done - dt < 1e-3 * dt) dt = len - done;  // no sliver step at the end
+      double t1 = from + dir * done, t2 = from + dir * (done + dt);
+      add(std::min(t1, t2), std::max(t1, t2));
+      done += dt;
+    }
   }
   return steps;
 }

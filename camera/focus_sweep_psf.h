@@ -28,8 +28,9 @@ struct PsfParams {
   // Sub-samples per pixel side for bokehs without a radial CDF (polygon, image), which are point
   // sampled; radial bokehs are integrated exactly over each pixel's area and ignore it.
   int supersample = 4;
-  // Time steps over the exposure; 0 chooses them so that the bokeh's rim moves at most
-  // kAutoStepPixels per step (the instant of zero diameter is always a step boundary).
+  // Time steps over the exposure, each integrated with two Gauss-Legendre nodes; 0 chooses them so
+  // that the bokeh's rim moves at most kAutoStepPixels per step, less for small bokehs (the
+  // instant of zero diameter is always a step boundary).
   int time_steps = 0;
   static constexpr double kAutoStepPixels = 0.5;
 };
@@ -40,7 +41,7 @@ void validate(const PsfParams& p);
 // parameter. Deterministic: the same parameters give the same bits on any number of threads.
 Image render_psf(const PsfParams& p);
 
-// The time steps render_psf uses (midpoints and weights dt/T), exposed for tests and the OTF code.
+// The time nodes render_psf uses (two per step, weights summing to 1), exposed for tests.
 struct TimeStep {
   double t, weight;
 };

@@ -27,7 +27,9 @@ def run_sweep(*args, capture=False):
 
 
 def read_fits(path):
-    """Single-image FITS as OIIO writes it: 2880-byte header blocks, big-endian float32 data."""
+    """Single-image FITS as OIIO writes it: 80-byte header cards, big-endian float32 data at the end
+    of the file (OIIO does not pad its header to the standard 2880-byte blocks, so the data offset
+    is taken from the end)."""
     with open(path, "rb") as f:
         raw = f.read()
     cards, pos = {}, 0
@@ -47,7 +49,7 @@ def read_fits(path):
             break
     w, h, bitpix = int(cards["NAXIS1"]), int(cards["NAXIS2"]), int(cards["BITPIX"])
     assert bitpix == -32, "expected float32 FITS"
-    data = np.frombuffer(raw, dtype=">f4", count=w * h, offset=pos).reshape(h, w)
+    data = np.frombuffer(raw, dtype=">f4", count=w * h, offset=len(raw) - 4 * w * h).reshape(h, w)
     return data.astype(np.float64)
 
 
