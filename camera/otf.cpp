@@ -46,6 +46,7 @@ std::complex<double> FocusSweepOtf::normalised(double s, double m_par) const {
 }
 
 std::optional<double> mtf2_closed_form(const std::string& bokeh, double A, double w, double f, double m_par) {
+  if (bokeh != "disc" && bokeh != "bowl") return std::nullopt;
   double edge = 0.5 * A * std::abs(w);
   if (std::abs(m_par) > edge) return 0.0;
   if (bokeh == "disc") return A * A / (w * w * f * f) * (1 - 4 * m_par * m_par / (A * A * w * w));

@@ -67,7 +67,7 @@ def read_exr_y(path):
 FITS_TOP_ROW_FIRST = False
 
 
-def out_dir(default="figures"):
+def out_dir(default=os.path.join("out", "figures")):  # out/ is git-ignored
     d = os.environ.get("OUT", os.path.join(ROOT, default))
     os.makedirs(d, exist_ok=True)
     return d
