@@ -43,7 +43,17 @@ int run(const Opts& o) {
   RenderResult r = render(*scene, ro);
   progress.finish();
   r.image.metadata = render_metadata(*scene, r);
-  r.image.metadata["sweep:scene"] = describe_scene(*scene).dump();
+  json described = describe_scene(*scene);
+  r.image.metadata["sweep:scene"] = described.dump();
+  // Per-object labels (name, labels, and the camera's s and m where it defines them), for datasets.
+  json objects = json::array();
+  for (auto& ob : described["objects"]) {
+    json e = {{"name", ob["name"]}, {"labels", ob["labels"]}, {"depth", ob["depth"]}};
+    if (ob.contains("s")) e["s"] = ob["s"];
+    if (ob.contains("m")) e["m"] = ob["m"];
+    objects.push_back(e);
+  }
+  r.image.metadata["sweep:objects"] = objects.dump();
   write_exr(o.output, r.image, scene->film.half ? PixelType::Half : PixelType::Float);
   std::string preview;
   if (!o.no_preview && scene->integrator->has_beauty()) {

@@ -143,6 +143,10 @@ json render_metadata(const Scene& scene, const RenderResult& r) {
   md["sweep:colorSpace"] = color_space_name(scene.film.color_space);
   md["sweep:camera"] = scene.camera->describe().dump();
   md["sweep:integrator"] = scene.integrator->describe().dump();
+  // The paper's dictionary, as plain attributes for tools that do not parse JSON headers.
+  json cam = scene.camera->describe();
+  if (cam.contains("paper"))
+    for (auto it = cam["paper"].begin(); it != cam["paper"].end(); ++it) md["sweep:paper." + it.key()] = it.value();
   auto ch = color_space_chromaticities(scene.film.color_space);
   md["chromaticities"] = std::vector<float>(ch.begin(), ch.end());
   return md;

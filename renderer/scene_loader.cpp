@@ -72,6 +72,24 @@ void apply_override(json& scene, const std::string& assignment, const std::strin
   if (keys.empty()) throw InputError(where + "--set " + assignment + ": empty path");
   json* node = &scene;
   std::string walked;
+  if (value == "null") {
+    // "PATH=null" removes the value (e.g. a key the new camera type does not take).
+    for (size_t i = 0; i + 1 < keys.size(); ++i) {
+      if (node->is_array()) {
+        size_t idx = std::strtoul(keys[i].c_str(), nullptr, 10);
+        if (idx >= node->size()) throw InputError(where + "--set " + assignment + ": no such array element");
+        node = &(*node)[idx];
+      } else if (node->is_object() && node->contains(keys[i])) {
+        node = &(*node)[keys[i]];
+      } else {
+        throw InputError(where + "--set " + assignment + ": " + keys[i] + ": no such value to remove");
+      }
+    }
+    if (!node->is_object() || !node->contains(keys.back()))
+      throw InputError(where + "--set " + assignment + ": no such value to remove");
+    node->erase(keys.back());
+    return;
+  }
   for (size_t i = 0; i < keys.size(); ++i) {
     const std::string& k = keys[i];
     bool last = i + 1 == keys.size();
