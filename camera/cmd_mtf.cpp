@@ -4,6 +4,8 @@
 //   sweep mtf --bokeh bowl --A 100 --w 1 --T 1 --S 1 --M 100 --f 0.1 [--f-angle DEG] [--rho R]
 //             [--dft] [--json] [-o out.json] [--csv out.csv] [--plot out.png]
 //   sweep mtf --table1 [--json]          (disc with M = Aw/√3, bowl with M = Aw; rho 0.5, 0.75, 1)
+// Output: figures of merit, "curves" (|OTF|² along the speed axis m·f/|f| at |f|, for s = 0, ρS/4,
+// ρS/2) and "frequency_curves" (|OTF|² against |f| up to 0.5 cycles/px at three (s, m) points).
 // Units: paper units (un-normalised kernel, see camera/otf.h); "over_bound" columns divide by
 // 2A³T/(3SM|f|²).
 #include <cstdio>
@@ -88,7 +90,7 @@ nlohmann::json dft_comparison(const Setup& st, const FocusSweepOtf& otf, const s
 }
 
 nlohmann::json run_mtf(const Setup& st, const std::string& spec, bool with_dft, std::string* csv) {
-  OtfSetup os{st.A, st.w, st.T, st.f, st.angle, st.rho * st.S / 2};
+  OtfSetup os{st.A, st.w, st.T, st.f, st.angle, st.rho * st.S / 2, 0.5};
   FocusSweepOtf otf(st.bokeh, os);
   Figures fig = measured_figures(otf, st.S, st.M, st.rho, st.n_s, st.n_m);
   nlohmann::json j = {{"bokeh", st.bokeh->describe()}, {"A", st.A}, {"w", st.w}, {"T", st.T}, {"S", st.S},
@@ -132,6 +134,20 @@ nlohmann::json run_mtf(const Setup& st, const std::string& spec, bool with_dft, 
     curves.push_back(c);
   }
   j["curves"] = curves;
+  // Along the frequency axis (direction f-angle, up to Nyquist) at the centre, half-way and at the
+  // corner of the chosen (s, m) range.
+  nlohmann::json fcurves = nlohmann::json::array();
+  for (double k : {0.0, 0.5, 1.0}) {
+    double s = k * st.rho * st.S / 2, m = k * st.rho * st.M / 2;
+    std::vector<double> fs, v;
+    for (int i = 1; i <= 100; ++i) {
+      double f = 0.5 * i / 100;
+      fs.push_back(f);
+      v.push_back(std::norm(otf.volume() * otf.normalised_at(f, s, m)));
+    }
+    fcurves.push_back({{"s", s}, {"m_par", m}, {"f", fs}, {"mtf2", v}});
+  }
+  j["frequency_curves"] = fcurves;
   if (with_dft) j["dft_comparison"] = dft_comparison(st, otf, spec);
   if (csv) *csv = rows;
   return j;

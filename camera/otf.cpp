@@ -11,16 +11,18 @@ constexpr double kGLw[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458
                             0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
 
 double max_radius(const OtfSetup& s) { return 0.5 * s.A * (std::abs(s.w) * s.T / 2 + s.s_max); }
+double max_f(const OtfSetup& s) { return std::max(s.f, s.f_max); }
 
 }  // namespace
 
 FocusSweepOtf::FocusSweepOtf(std::shared_ptr<const Bokeh> b, const OtfSetup& setup)
-    : bokeh_(std::move(b)), setup_(setup), transform_(*bokeh_, setup.angle, max_radius(setup) * setup.f + 0.1) {}
+    : bokeh_(std::move(b)), setup_(setup), transform_(*bokeh_, setup.angle, max_radius(setup) * max_f(setup) + 0.1) {}
 
 double FocusSweepOtf::volume() const { return setup_.T * bokeh_->efficiency() * kPiD * setup_.A * setup_.A / 4; }
 
-std::complex<double> FocusSweepOtf::normalised(double s, double m_par) const {
-  const auto& p = setup_;
+std::complex<double> FocusSweepOtf::normalised_at(double f, double s, double m_par) const {
+  OtfSetup p = setup_;
+  p.f = f;
   double a = -p.T / 2, b = p.T / 2;
   // The integrand oscillates with period 2/(A|w||f|) in t through the bokeh transform and 1/|m_par f|
   // through the phase; 8-point Gauss-Legendre panels of a quarter period keep the quadrature error

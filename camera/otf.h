@@ -26,12 +26,15 @@ struct OtfSetup {
   double f = 0.1;      // |f|, cycles per pixel
   double angle = 0;    // direction of f, radians from +x (x right, y down the rows)
   double s_max = 0.5;  // largest |s| that will be asked for (sizes the transform tables)
+  double f_max = 0;    // largest |f| normalised_at() will be asked for (0: f)
 };
 
 class FocusSweepOtf {
  public:
   FocusSweepOtf(std::shared_ptr<const Bokeh> b, const OtfSetup& setup);
-  std::complex<double> normalised(double s, double m_par) const;
+  std::complex<double> normalised(double s, double m_par) const { return normalised_at(setup_.f, s, m_par); }
+  // At another |f| along the same direction (|f| <= max(f, f_max)).
+  std::complex<double> normalised_at(double f, double s, double m_par) const;
   double volume() const;  // T·η·πA²/4
   double mtf2_paper(double s, double m_par) const { return std::norm(volume() * normalised(s, m_par)); }
   const OtfSetup& setup() const { return setup_; }

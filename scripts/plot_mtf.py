@@ -4,7 +4,7 @@
     plot_mtf.py [--table1] IN.json OUT.png
 
 Normal mode: squared MTF along the speed axis (m·f/|f|) for each depth s, divided by the Table 1
-bound 2A³T/(3SM|f|²), with the T → ∞ closed form where the paper has one. --table1: measured
+bound 2A³T/(3SM|f|²), with the T → ∞ closed form where the paper has one; and against |f|. --table1: measured
 (finite T, per sub-range rho) against the theoretical percentages.
 """
 import json
@@ -17,7 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def plot_curves(j, out):
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig, (ax, axf) = plt.subplots(1, 2, figsize=(12, 4.5))
     bound = j["bound"]
     for c in j["curves"]:
         line, = ax.plot(c["m_par"], [v / bound for v in c["mtf2"]], label="s = %g (T = %g)" % (c["s"], j["T"]))
@@ -29,6 +29,12 @@ def plot_curves(j, out):
     ax.set_ylabel("|OTF|² / bound 2A³T/(3SM|f|²)")
     ax.set_title("%s: A=%g, w=%g, S=%g, M=%.4g, |f|=%g" % (j["bokeh"]["type"], j["A"], j["w"], j["S"], j["M"], j["f"]))
     ax.legend(fontsize=8)
+    for c in j.get("frequency_curves", []):
+        axf.semilogy(c["f"], c["mtf2"], label="s = %g, m·f/|f| = %g" % (c["s"], c["m_par"]))
+    axf.set_xlabel("|f| (cycles/px)")
+    axf.set_ylabel("|OTF|² (paper units)")
+    axf.set_title("along the frequency axis (T = %g)" % j["T"])
+    axf.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
 
