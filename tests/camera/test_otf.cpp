@@ -199,3 +199,25 @@ TEST_CASE("measured figures on the inner half approach theory as T grows", "[otf
     CHECK(gap[1] < gap[0]);
   }
 }
+
+TEST_CASE("closed forms Eq. (6), (13) against the pixel PSF's transform, long exposure", "[otf][psf][heavy]") {
+  // A = 40, w = 1, T = 16, |f| = 0.05 (32 oscillations of the bokeh transform over the sweep), an
+  // interior point s = 1, m_par = 8 px/s. Grid: radius <= 0.5·40·(8 + 1) = 180 px, |m|T/2 = 64 px.
+  const double A = 40, w = 1, T = 16, f = 0.05, s = 1, m = 8;
+  for (const char* name : {"disc", "bowl"}) {
+    std::shared_ptr<const Bokeh> b = make_bokeh_from_spec(name);
+    auto img = render_psf(psf_params(name, A, w, T, s, {float(m), 0}, 2 * (180 + 64) + 9));
+    double box = std::norm(sinc(kPiD * f));
+    FocusSweepOtf otf(b, {A, w, T, f, 0, s});
+    double scale = std::norm(otf.volume());  // to paper units
+    double dft = std::norm(pixel_psf_transform(img, f, 0)) / box * scale;
+    double cont = otf.mtf2_paper(s, m), closed = *mtf2_closed_form(name, A, w, f, m);
+    std::printf("[otf] %s T=16 f=0.05: closed %.6g, continuous %.6g (%+.4f), pixel DFT/box %.6g (%+.4f)\n", name, closed,
+                cont, cont / closed - 1, dft, dft / closed - 1);
+    // The DFT adds the generator's discretisation and aliasing (~1e-3 here, see the low-frequency
+    // test) to the finite exposure's own deviation from T → ∞, which `cont` measures.
+    CHECK(std::abs(dft / closed - 1) < std::abs(cont / closed - 1) + 3e-3);
+    // And the closed form holds to a few percent at this exposure (tails beyond ±T/2 are missing).
+    CHECK(std::abs(dft / closed - 1) < 0.05);
+  }
+}
