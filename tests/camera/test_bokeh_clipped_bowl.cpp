@@ -49,7 +49,7 @@ TEST_CASE("clipped bowl transmits alpha - alpha^2/4 of the open disc", "[bokeh]"
   CHECK(make_bokeh_from_spec("clipped_bowl")->efficiency() == Approx(0.4375).epsilon(1e-12));
 }
 
-TEST_CASE("clipped bowl rejects alpha outside (0, 2]", "[bokeh][cli]") {
+TEST_CASE("clipped bowl rejects alpha <= 0, alpha > 2, NaN and junk", "[bokeh][cli]") {
   CHECK_THROWS_AS(make_bokeh_from_spec("clipped_bowl:0"), InputError);
   CHECK_THROWS_AS(make_bokeh_from_spec("clipped_bowl:2.5"), InputError);
   CHECK_THROWS_AS(make_bokeh_from_spec("clipped_bowl:nan"), InputError);
