@@ -20,7 +20,8 @@ TEST_CASE("bowl bokeh samples its density exactly", "[bokeh][chi2]") {
 
 TEST_CASE("bowl bokeh density is Eq. (11) normalised, CDF 1 - sqrt(1 - r^2)", "[bokeh]") {
   auto b = make_bokeh_from_spec("bowl");
-  // Eq. (11) with A = 2 is 1/(2√(1 − r²)), of volume π; normalised it is 1/(2π√(1 − r²)).
+  // Eq. (11) with A = 2 is 1/(2√(1 − r²)), of volume π; normalised it is 1/(2π√(1 − r²)). The point
+  // is passed as floats: 6e-8 relative, amplified by 1/(1 − r²) <= 10 here, so 1e-6.
   for (double r : {0.0, 0.3, 0.7, 0.95})
     CHECK(b->density({float(r), 0.f}) == Approx(1 / (2 * kPiD * std::sqrt(1 - r * r))).epsilon(1e-6));
   CHECK(b->density({0.8f, 0.7f}) == 0);

@@ -37,16 +37,18 @@ TEST_CASE("clipped bowl transmits alpha - alpha^2/4 of the open disc", "[bokeh]"
     integral *= 2 * kPiD;
     double eta = alpha - alpha * alpha / 4;
     CHECK(integral / kPiD == Approx(eta).epsilon(1e-6));
-    CHECK(b->efficiency() == Approx(eta).epsilon(1e-12));
-    // The plugin's normalised density times π·η is the transmittance itself.
+    CHECK(b->efficiency() == Approx(eta).epsilon(1e-12));  // the same closed form: rounding only
+    // The plugin's normalised density times π·η is the transmittance itself (float coordinates:
+    // 6e-8 relative, times 1/(1 − r²) <= 50 at r = 0.99, so 1e-5).
     for (double r : {0.0, 0.4, 0.8, 0.95, 0.99})
       CHECK(b->density({0.f, float(r)}) * kPiD * eta == Approx(tau(r)).epsilon(1e-5));
-    // Sample weights carry the light loss (exact sampling: every weight equals η).
+    // Sample weights carry the light loss (exact sampling: every weight equals η, stored as a float:
+    // 6e-8 relative, so 1e-6).
     CHECK(mean_weight(*b, 23) == Approx(eta).epsilon(1e-6));
     // Away from the kink at r_c the central difference is accurate to ~1e-6.
     CHECK(density_vs_cdf_mismatch(*b, 0.9) < 1e-3);
   }
-  CHECK(make_bokeh_from_spec("clipped_bowl")->efficiency() == Approx(0.4375).epsilon(1e-12));
+  CHECK(make_bokeh_from_spec("clipped_bowl")->efficiency() == Approx(0.4375).epsilon(1e-12));  // default α = ½, rounding only
 }
 
 TEST_CASE("clipped bowl rejects alpha <= 0, alpha > 2, NaN and junk", "[bokeh][cli]") {

@@ -59,7 +59,9 @@ TEST_CASE("image bokeh samples its transmittance exactly, zero outside the disc"
   print_p("image", r);
   INFO(r.summary());
   CHECK(r.p_value > kBokehAlpha);
-  // Efficiency is the mean transmittance over the disc; weights carry it.
+  // Efficiency is the mean transmittance over the disc; weights carry it. The plugin sums the same
+  // cell areas in the same double arithmetic (1e-9); weights are floats (6e-8, so 1e-6); τ is
+  // stored as float in both (1e-6).
   CHECK(b->efficiency() == Approx(integral / kPiD).epsilon(1e-9));
   CHECK(mean_weight(*b, 43) == Approx(integral / kPiD).epsilon(1e-6));
   // Cell (2, 7) is opaque, its neighbour (3, 7) is not; the density follows the rows downward.

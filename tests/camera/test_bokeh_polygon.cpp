@@ -65,7 +65,8 @@ TEST_CASE("polygon bokeh samples the N-gon uniformly", "[bokeh][chi2]") {
     std::printf("[chi2] polygon:%d rot %g: %s\n", c.blades, c.rotation, r.summary().c_str());
     INFO("blades " << c.blades << ": " << r.summary());
     CHECK(r.p_value > kBokehAlpha);
-    // Efficiency is the polygon's area over the disc's, (N/2)sin(2π/N)/π; weights carry it.
+    // Efficiency is the polygon's area over the disc's, (N/2)sin(2π/N)/π; weights carry it. The
+    // closed form against the shoelace area: double rounding (1e-9); weights are floats (1e-6).
     CHECK(b->efficiency() == Approx(total / kPiD).epsilon(1e-9));
     CHECK(mean_weight(*b, 37) == Approx(total / kPiD).epsilon(1e-6));
     // Density is 1/area inside, 0 outside: at the centre, and just outside a vertex.

@@ -25,10 +25,12 @@ TEST_CASE("PSF has unit sum when the grid holds it, for every bokeh", "[psf]") {
     // rounding only, plus float storage (~1e-7 per pixel, random sign). Point-sampled bokehs are
     // rescaled per step to their exact mass while inside the grid: the same bound holds.
     CHECK(psf_sum(img) == Approx(1).epsilon(1e-5));
+    // The header's fraction is summed in double before float storage: rounding only.
     CHECK(img.metadata["sweep:psf.captured_fraction"].get<double>() == Approx(1).epsilon(1e-9));
     for (float v : img.data) REQUIRE(v >= 0);
   }
-  // A grid smaller than the PSF loses the outside mass instead of renormalising it away.
+  // A grid smaller than the PSF loses the outside mass instead of renormalising it away: a 9 px grid
+  // (±4.5 px) cannot hold bokehs of radius up to 7 px moving 3.6 px either way.
   auto clipped = render_psf(psf_params("disc", 20, 1, 1, 0.2, {6, -4}, 9));
   CHECK(psf_sum(clipped) < 0.9);
 }
@@ -48,7 +50,7 @@ TEST_CASE("PSF header records every parameter", "[psf]") {
   CHECK(md["sweep:psf.supersample"] == 3);
   CHECK(md["sweep:psf.origin_x"] == 10);
   // The clipped bowl's light loss travels with the (unit-sum) PSF, as α − α²/4.
-  CHECK(md["sweep:psf.bokeh_efficiency"].get<double>() == Approx(0.4375).epsilon(1e-12));
+  CHECK(md["sweep:psf.bokeh_efficiency"].get<double>() == Approx(0.4375).epsilon(1e-12));  // rounding only
 }
 
 TEST_CASE("PSF symmetries: time reversal and point reflection of the motion", "[psf]") {
@@ -129,11 +131,12 @@ TEST_CASE("bowl PSF approaches 1/(T A w |x|) for every motion (Eq. 15)", "[psf]"
                  << worst_limit << " (B.10's own finite-T term: " << bound_limit << ")");
     std::printf("[eq15] m=(%g,%g): max |phi*T*A*w*|x| - B10| = %.4f, max |. - 1| = %.4f, B.10 finite-T term <= %.4f\n",
                 m.x, m.y, worst_b10, worst_limit, bound_limit);
-    // The pixel value is an area average of a 1/|x| profile (curvature: ~1/(12 r²) relative, 0.5 % at
-    // r = 4) computed with 0.5 px time steps: 2 % covers both.
-    CHECK(worst_b10 < 0.02);
-    // The limit 1 itself is approached within B.10's finite-T term plus that 2 %.
-    CHECK(worst_limit < bound_limit + 0.02);
+    // The pixel value is an area average of a 1/|x| profile (1/(24 r²) relative: 0.3 % at r = 4),
+    // computed with time steps of at most 0.5 px of rim motion (the rim's kink in t as it crosses a
+    // pixel: ~0.3 % measured): 1 % covers both.
+    CHECK(worst_b10 < 0.01);
+    // The limit 1 itself is approached within B.10's finite-T term plus that 1 %.
+    CHECK(worst_limit < bound_limit + 0.01);
   }
 }
 

@@ -47,7 +47,7 @@ TEST_CASE("numeric bokeh transforms match the closed forms", "[otf]") {
   // Slice: a 1024² midpoint grid cuts the disc's edge into steps of 1/512; at q <= 30 that perturbs
   // the transform by about 1e-3.
   CHECK(worst_s < 5e-3);
-  CHECK(std::abs(hankel(0) - 1.0) < 1e-6);
+  CHECK(std::abs(hankel(0) - 1.0) < 1e-6);  // Gauss-Legendre weights sum to 1: rounding only
 }
 
 TEST_CASE("clipped bowl transform matches its decomposition into bowl part and annulus", "[otf]") {
@@ -158,7 +158,7 @@ TEST_CASE("Table 1 theory entries from the T -> infinity closed forms", "[otf][t
   // A = 100, w = 1, T = S = 1, |f| = 0.1, the paper's M for each bokeh.
   Figures disc = theory_figures("disc", 100, 1, 1, 1, 100 / std::sqrt(3.0), 0.1);
   Figures bowl = theory_figures("bowl", 100, 1, 1, 1, 100, 0.1);
-  // The closed forms: 1/√3 and 2/3 for the disc, 3π²/32 and 1 for the bowl (exact to rounding).
+  // The closed forms: 1/√3 and 2/3 for the disc, 3π²/32 and 1 for the bowl (exact to rounding, 1e-12).
   CHECK(disc.hf_percent() == Approx(100 / std::sqrt(3.0)).epsilon(1e-12));
   CHECK(disc.invariance_percent() == Approx(200.0 / 3).epsilon(1e-12));
   CHECK(bowl.hf_percent() == Approx(100 * 3 * kPiD * kPiD / 32).epsilon(1e-12));
@@ -166,7 +166,7 @@ TEST_CASE("Table 1 theory entries from the T -> infinity closed forms", "[otf][t
   // As printed in the paper (one decimal).
   CHECK(std::round(disc.hf_percent() * 10) / 10 == 57.7);
   CHECK(std::round(bowl.hf_percent() * 10) / 10 == 92.5);
-  auto t = table1(100, 1, 1, 1, 0.1, {0.5, 0.75, 1.0});
+  auto t = table1(100, 1, 1, 1, 0.1, {0.5, 0.75, 1.0});  // literals below rounded to 6 digits: 1e-5
   CHECK(t["disc"]["theory"]["invariance_percent"].get<double>() == Approx(66.6667).epsilon(1e-5));
   CHECK(t["bowl"]["theory"]["hf_preservation_percent"].get<double>() == Approx(92.5275).epsilon(1e-5));
   // With T = 1 the figures fall short toward the range edges (tail clipping).
