@@ -106,7 +106,8 @@ void validate(const PsfParams& p) {
   need(std::isfinite(p.T) && p.T > 0, "psf: --T must be a finite number > 0");
   need(std::isfinite(p.s), "psf: --s must be a finite number");
   need(std::isfinite(p.m.x) && std::isfinite(p.m.y), "psf: --m must be two finite numbers");
-  need(p.width >= 1 && p.height >= 1 && p.width <= 16384 && p.height <= 16384, "psf: --size must be in [1, 16384]");
+  // 8192² doubles are 512 MB per accumulation buffer: beyond that a PSF is not what anyone wants.
+  need(p.width >= 1 && p.height >= 1 && p.width <= 8192 && p.height <= 8192, "psf: --size must be in [1, 8192]");
   need(p.supersample >= 1 && p.supersample <= 64, "psf: --supersample must be in [1, 64]");
   need(p.time_steps >= 0 && p.time_steps <= 10000000, "psf: --time-steps must be in [0, 10^7] (0: automatic)");
 }

@@ -221,3 +221,33 @@ TEST_CASE("closed forms Eq. (6), (13) against the pixel PSF's transform, long ex
     CHECK(std::abs(dft / closed - 1) < 0.05);
   }
 }
+
+TEST_CASE("non-radial bokehs: pixel PSF transform agrees with the Fourier-slice OTF", "[otf][psf]") {
+  // The two numeric paths for a bokeh without a radial CDF: the PSF generator point-samples the
+  // density (8² per pixel), the OTF uses the Fourier slice of the density's projection. A 5-blade
+  // iris at A = 40, T = 2, s = 0.3, m_par = 6 px/s, f = 0.03 along 0.3 rad. (The point reflection
+  // beyond focus only flips the sign of the transform's imaginary part, which for a polygon centred
+  // on its centroid starts at third order in q: too small to test at frequencies the pixel grid
+  // resolves without aliasing.)
+  auto b = std::shared_ptr<const Bokeh>(make_bokeh_from_spec("polygon:5"));
+  const double f = 0.03, angle = 0.3, s = 0.3, m = 6;
+  FocusSweepOtf otf(b, {40, 1, 2, f, angle, s});
+  auto p = psf_params("polygon:5", 40, 1, 2, s, {float(m * std::cos(angle)), float(m * std::sin(angle))}, 81);
+  p.supersample = 8;
+  auto img = render_psf(p);
+  double fx = f * std::cos(angle), fy = f * std::sin(angle);
+  std::complex<double> dft = pixel_psf_transform(img, fx, fy) / (sinc(kPiD * fx) * sinc(kPiD * fy));
+  std::complex<double> cont = otf.normalised(s, m);
+  double rel = std::abs(dft - cont) / std::abs(cont);
+  std::printf("[otf] polygon:5 f=0.03: |DFT/box - continuous| / |continuous| = %.5f\n", rel);
+  // Complex values, not only magnitudes. Point sampling, the slice's 1024² grid and aliasing each
+  // leave ~1e-3 (2.3e-3 measured): 5e-3.
+  CHECK(rel < 5e-3);
+  // The comparison resolves that level: a different PSF (the focus on the other side of the
+  // exposure's centre) is much farther away.
+  PsfParams mirrored = p;
+  mirrored.s = -s;
+  auto other = render_psf(mirrored);
+  std::complex<double> dft_other = pixel_psf_transform(other, fx, fy) / (sinc(kPiD * fx) * sinc(kPiD * fy));
+  CHECK(std::abs(dft_other - cont) > 4 * 5e-3 * std::abs(cont));
+}
