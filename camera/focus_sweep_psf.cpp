@@ -43,7 +43,9 @@ class StepDepositor {
     }
     if (i0 > i1 || j0 > j1) return;
     if (annuli_) {
-      auto a = annuli_->at_radius(rho);
+      // Annuli at most 1 px wide (and thinner where F rises steeply, at the bowl's rim): the density
+      // varies little across one, and halving it changed no test figure (it costs 25 % more time).
+      auto a = annuli_->at_radius(rho, 1.0);
       for (int j = j0; j <= j1; ++j)
         for (int i = i0; i <= i1; ++i) {
           double x0 = i - ox_ - 0.5 - cx, y0 = j - oy_ - 0.5 - cy;
