@@ -47,7 +47,7 @@ TEST_CASE("numeric bokeh transforms match the closed forms", "[otf]") {
   // Slice: a 1024² midpoint grid cuts the disc's edge into steps of 1/512; at q <= 30 that perturbs
   // the transform by about 1e-3.
   CHECK(worst_s < 5e-3);
-  CHECK(std::abs(hankel(0) - 1.0) < 1e-6);
+  CHECK(std::abs(hankel(0) - 1.0) < 1e-6);  // Gauss-Legendre weights sum to 1: rounding only
 }
 
 TEST_CASE("clipped bowl transform matches its decomposition into bowl part and annulus", "[otf]") {
@@ -158,7 +158,7 @@ TEST_CASE("Table 1 theory entries from the T -> infinity closed forms", "[otf][t
   // A = 100, w = 1, T = S = 1, |f| = 0.1, the paper's M for each bokeh.
   Figures disc = theory_figures("disc", 100, 1, 1, 1, 100 / std::sqrt(3.0), 0.1);
   Figures bowl = theory_figures("bowl", 100, 1, 1, 1, 100, 0.1);
-  // The closed forms: 1/√3 and 2/3 for the disc, 3π²/32 and 1 for the bowl (exact to rounding).
+  // The closed forms: 1/√3 and 2/3 for the disc, 3π²/32 and 1 for the bowl (exact to rounding, 1e-12).
   CHECK(disc.hf_percent() == Approx(100 / std::sqrt(3.0)).epsilon(1e-12));
   CHECK(disc.invariance_percent() == Approx(200.0 / 3).epsilon(1e-12));
   CHECK(bowl.hf_percent() == Approx(100 * 3 * kPiD * kPiD / 32).epsilon(1e-12));
@@ -166,7 +166,7 @@ TEST_CASE("Table 1 theory entries from the T -> infinity closed forms", "[otf][t
   // As printed in the paper (one decimal).
   CHECK(std::round(disc.hf_percent() * 10) / 10 == 57.7);
   CHECK(std::round(bowl.hf_percent() * 10) / 10 == 92.5);
-  auto t = table1(100, 1, 1, 1, 0.1, {0.5, 0.75, 1.0});
+  auto t = table1(100, 1, 1, 1, 0.1, {0.5, 0.75, 1.0});  // literals below rounded to 6 digits: 1e-5
   CHECK(t["disc"]["theory"]["invariance_percent"].get<double>() == Approx(66.6667).epsilon(1e-5));
   CHECK(t["bowl"]["theory"]["hf_preservation_percent"].get<double>() == Approx(92.5275).epsilon(1e-5));
   // With T = 1 the figures fall short toward the range edges (tail clipping).
@@ -198,4 +198,56 @@ TEST_CASE("measured figures on the inner half approach theory as T grows", "[otf
     }
     CHECK(gap[1] < gap[0]);
   }
+}
+
+TEST_CASE("closed forms Eq. (6), (13) against the pixel PSF's transform, long exposure", "[otf][psf][heavy]") {
+  // A = 40, w = 1, T = 16, |f| = 0.05 (32 oscillations of the bokeh transform over the sweep), an
+  // interior point s = 1, m_par = 8 px/s. Grid: radius <= 0.5·40·(8 + 1) = 180 px, |m|T/2 = 64 px.
+  const double A = 40, w = 1, T = 16, f = 0.05, s = 1, m = 8;
+  for (const char* name : {"disc", "bowl"}) {
+    std::shared_ptr<const Bokeh> b = make_bokeh_from_spec(name);
+    auto img = render_psf(psf_params(name, A, w, T, s, {float(m), 0}, 2 * (180 + 64) + 9));
+    double box = std::norm(sinc(kPiD * f));
+    FocusSweepOtf otf(b, {A, w, T, f, 0, s});
+    double scale = std::norm(otf.volume());  // to paper units
+    double dft = std::norm(pixel_psf_transform(img, f, 0)) / box * scale;
+    double cont = otf.mtf2_paper(s, m), closed = *mtf2_closed_form(name, A, w, f, m);
+    std::printf("[otf] %s T=16 f=0.05: closed %.6g, continuous %.6g (%+.4f), pixel DFT/box %.6g (%+.4f)\n", name, closed,
+                cont, cont / closed - 1, dft, dft / closed - 1);
+    // The DFT adds the generator's discretisation and aliasing (~1e-3 here, see the low-frequency
+    // test) to the finite exposure's own deviation from T → ∞, which `cont` measures.
+    CHECK(std::abs(dft / closed - 1) < std::abs(cont / closed - 1) + 3e-3);
+    // And the closed form holds to a few percent at this exposure (tails beyond ±T/2 are missing).
+    CHECK(std::abs(dft / closed - 1) < 0.05);
+  }
+}
+
+TEST_CASE("non-radial bokehs: pixel PSF transform agrees with the Fourier-slice OTF", "[otf][psf]") {
+  // The two numeric paths for a bokeh without a radial CDF: the PSF generator point-samples the
+  // density (8² per pixel), the OTF uses the Fourier slice of the density's projection. A 5-blade
+  // iris at A = 40, T = 2, s = 0.3, m_par = 6 px/s, f = 0.03 along 0.3 rad. (The point reflection
+  // beyond focus only flips the sign of the transform's imaginary part, which for a polygon centred
+  // on its centroid starts at third order in q: too small to test at frequencies the pixel grid
+  // resolves without aliasing.)
+  auto b = std::shared_ptr<const Bokeh>(make_bokeh_from_spec("polygon:5"));
+  const double f = 0.03, angle = 0.3, s = 0.3, m = 6;
+  FocusSweepOtf otf(b, {40, 1, 2, f, angle, s});
+  auto p = psf_params("polygon:5", 40, 1, 2, s, {float(m * std::cos(angle)), float(m * std::sin(angle))}, 81);
+  p.supersample = 8;
+  auto img = render_psf(p);
+  double fx = f * std::cos(angle), fy = f * std::sin(angle);
+  std::complex<double> dft = pixel_psf_transform(img, fx, fy) / (sinc(kPiD * fx) * sinc(kPiD * fy));
+  std::complex<double> cont = otf.normalised(s, m);
+  double rel = std::abs(dft - cont) / std::abs(cont);
+  std::printf("[otf] polygon:5 f=0.03: |DFT/box - continuous| / |continuous| = %.5f\n", rel);
+  // Complex values, not only magnitudes. Point sampling, the slice's 1024² grid and aliasing each
+  // leave ~1e-3 (2.3e-3 measured): 5e-3.
+  CHECK(rel < 5e-3);
+  // The comparison resolves that level: a different PSF (the focus on the other side of the
+  // exposure's centre) is much farther away.
+  PsfParams mirrored = p;
+  mirrored.s = -s;
+  auto other = render_psf(mirrored);
+  std::complex<double> dft_other = pixel_psf_transform(other, fx, fy) / (sinc(kPiD * fx) * sinc(kPiD * fy));
+  CHECK(std::abs(dft_other - cont) > 4 * 5e-3 * std::abs(cont));
 }
