@@ -13,7 +13,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "camera/bokeh_arg.h"
+#include "camera/bokeh.h"
 #include "camera/cli_numbers.h"
 #include "camera/focus_sweep_psf.h"
 #include "camera/mtf_figures.h"
@@ -42,7 +42,7 @@ void need(bool ok, const std::string& msg) {
 
 Setup parse(const Opts& o) {
   Setup s;
-  s.bokeh = bokeh_from_cli(o.bokeh);
+  s.bokeh = make_bokeh_from_spec(o.bokeh);
   s.A = parse_finite("--A", o.A);
   s.w = parse_finite("--w", o.w);
   s.T = parse_finite("--T", o.T);

@@ -4,11 +4,12 @@
 // no file written.
 #include <iostream>
 
-#include "camera/bokeh_arg.h"
+#include "camera/bokeh.h"
 #include "camera/cli_numbers.h"
 #include "camera/focus_sweep_psf.h"
 #include "renderer/command.h"
 #include "renderer/error.h"
+#include "renderer/scene.h"
 
 namespace sweep {
 namespace {
@@ -16,7 +17,36 @@ namespace {
 struct Opts {
   std::string bokeh = "disc", A = "100", w = "1", T = "1", s = "0", m = "0,0", size = "257", supersample = "4",
               time_steps = "0", out;
+  std::string scene, object;
+  std::vector<std::string> sets;
 };
+
+// --from-scene: A, w, T from the camera's dictionary, s and m from the object, the bokeh from the
+// camera; the paper's units throughout (camera/focus_sweep.cpp defines the dictionary).
+void fill_from_scene(const Opts& o, PsfParams& p) {
+  auto scene = load_scene(o.scene, o.sets);
+  json d = describe_scene(*scene);
+  const json& cam = d["camera"];
+  if (!cam.contains("paper"))
+    throw InputError(o.scene + ": camera: type \"" + cam.value("type", std::string()) + "\" has no focus-sweep dictionary (use focus_sweep or thin_lens)");
+  p.A = cam["paper"]["A"].get<double>();
+  p.w = cam["paper"]["w"].get<double>();
+  p.T = cam["paper"]["T"].get<double>();
+  json bj = cam["bokeh"];
+  Params bp(bj, o.scene, "camera.bokeh");
+  p.bokeh = make_bokeh(bp);
+  p.bokeh_spec = bj.dump();
+  for (const json& ob : d["objects"]) {
+    if (ob["name"] != o.object) continue;
+    if (ob["s"].is_null()) throw InputError(o.scene + ": objects: \"" + o.object + "\" is not in front of the camera");
+    p.s = ob["s"].get<double>();
+    p.m = {ob["m"][0].get<float>(), ob["m"][1].get<float>()};
+    return;
+  }
+  std::string names;
+  for (const json& ob : d["objects"]) names += (names.empty() ? "" : ", ") + ob["name"].get<std::string>();
+  throw InputError(o.scene + ": objects: no object named \"" + o.object + "\" (the scene has " + names + ")");
+}
 
 CommandRegistration reg("psf", "Analytic focus-sweep PSF of a bokeh (paper Eq. 15) as a unit-sum EXR",
                         [](CLI::App& app) {
@@ -31,15 +61,24 @@ CommandRegistration reg("psf", "Analytic focus-sweep PSF of a bokeh (paper Eq. 1
   app.add_option("--supersample", o->supersample, "Point samples per pixel side for non-radial bokehs");
   app.add_option("--time-steps", o->time_steps, "Time steps (0: automatic)");
   app.add_option("-o,--output", o->out, "Output EXR")->required();
+  auto* from = app.add_option("--from-scene", o->scene, "Take A, w, T, the bokeh, s and m from a scene's camera and object");
+  app.add_option("--object", o->object, "The object of --from-scene")->needs(from);
+  app.add_option("--set", o->sets, "Override a value of the --from-scene scene by its JSON path")->take_all()->needs(from);
+  for (const char* flag : {"--bokeh", "--A", "--w", "--T", "--s", "--m"}) from->excludes(app.get_option(flag));
   return [o]() {
     PsfParams p;
-    p.bokeh_spec = o->bokeh;
-    p.bokeh = bokeh_from_cli(o->bokeh);
-    p.A = parse_finite("--A", o->A);
-    p.w = parse_finite("--w", o->w);
-    p.T = parse_finite("--T", o->T);
-    p.s = parse_finite("--s", o->s);
-    p.m = parse_vec2("--m", o->m);
+    if (!o->scene.empty()) {
+      if (o->object.empty()) throw InputError("--from-scene needs --object NAME");
+      fill_from_scene(*o, p);
+    } else {
+      p.bokeh_spec = o->bokeh;
+      p.bokeh = make_bokeh_from_spec(o->bokeh);
+      p.A = parse_finite("--A", o->A);
+      p.w = parse_finite("--w", o->w);
+      p.T = parse_finite("--T", o->T);
+      p.s = parse_finite("--s", o->s);
+      p.m = parse_vec2("--m", o->m);
+    }
     std::tie(p.width, p.height) = parse_size("--size", o->size);
     p.supersample = parse_int("--supersample", o->supersample);
     p.time_steps = parse_int("--time-steps", o->time_steps);

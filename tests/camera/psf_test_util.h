@@ -1,13 +1,13 @@
 // Small helpers for the PSF tests: build PsfParams, read a pixel by its offset from the origin.
 #pragma once
-#include "camera/bokeh_arg.h"
+#include "camera/bokeh.h"
 #include "camera/focus_sweep_psf.h"
 
 namespace sweep::test {
 
 inline PsfParams psf_params(const std::string& bokeh, double A, double w, double T, double s, Vec2 m, int size) {
   PsfParams p;
-  p.bokeh = bokeh_from_cli(bokeh);
+  p.bokeh = make_bokeh_from_spec(bokeh);
   p.bokeh_spec = bokeh;
   p.A = A; p.w = w; p.T = T; p.s = s; p.m = m;
   p.width = p.height = size;

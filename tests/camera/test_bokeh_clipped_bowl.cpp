@@ -1,7 +1,7 @@
 // The clipped bowl (Eq. 14): sampler, density against min(α·B, 1), light efficiency α − α²/4.
 #include <catch2/catch.hpp>
 
-#include "camera/bokeh_arg.h"
+#include "camera/bokeh.h"
 #include "tests/camera/bokeh_checks.h"
 
 using namespace sweep;
@@ -55,6 +55,6 @@ TEST_CASE("clipped bowl rejects alpha <= 0, alpha > 2, NaN and junk", "[bokeh][c
   CHECK_THROWS_AS(make_bokeh_from_spec("clipped_bowl:0"), InputError);
   CHECK_THROWS_AS(make_bokeh_from_spec("clipped_bowl:2.5"), InputError);
   CHECK_THROWS_AS(make_bokeh_from_spec("clipped_bowl:nan"), InputError);
-  CHECK_THROWS_AS(bokeh_from_cli("clipped_bowl:x"), InputError);  // make_bokeh_from_spec's stod throws std::invalid_argument here
-  CHECK_THROWS_AS(bokeh_from_cli("sphere"), InputError);
+  CHECK_THROWS_AS(make_bokeh_from_spec("clipped_bowl:x"), InputError);
+  CHECK_THROWS_AS(make_bokeh_from_spec("sphere"), InputError);
 }
