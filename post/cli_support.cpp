@@ -1,0 +1,54 @@
+#include "post/cli_support.h"
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "renderer/error.h"
+
+namespace sweep::post {
+namespace fs = std::filesystem;
+
+static std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
+static std::string number_text(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
+Image read_input_image(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path + ": no such file");
+  if (fs::is_directory(path, ec)) throw InputError(path + ": is a directory, expected an image");
+  try {
+    return read_image(path);
+  } catch (const InputError& e) {
+    throw InputError(one_line(e.what()));
+  }
+}
+
+double require_finite_nonnegative(double v, const std::string& flag) {
+  if (!std::isfinite(v) || v < 0) throw InputError(flag + ": expected a finite number >= 0, got " + number_text(v));
+  return v;
+}
+
+double require_finite_positive(double v, const std::string& flag) {
+  if (!std::isfinite(v) || v <= 0) throw InputError(flag + ": expected a finite number > 0, got " + number_text(v));
+  return v;
+}
+
+void require_output_directory(const std::string& path, const std::string& flag) {
+  fs::path p(path);
+  fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (path.empty() || !fs::is_directory(dir, ec))
+    throw InputError(flag + ": cannot write \"" + path + "\": directory does not exist");
+}
+
+}  // namespace sweep::post

@@ -1,0 +1,131 @@
+#include "post/fft.h"
+
+#include <fftw3.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <new>
+#include <thread>
+#include <tuple>
+
+namespace sweep::post {
+namespace {
+
+std::atomic<int> g_threads{0};
+
+int resolved_threads() {
+  int n = g_threads.load();
+  if (n <= 0) n = int(std::max(1u, std::thread::hardware_concurrency()));
+  return n;
+}
+
+// Plans are kept for the life of the process: a handful of sizes is all any command uses, and
+// keeping them makes repeated transforms (Richardson-Lucy, per-channel loops) plan-free.
+struct PlanCache {
+  std::mutex mutex;
+  bool threads_initialised = false;
+  std::map<std::tuple<int, int, bool, int>, fftwf_plan> plans;
+
+  fftwf_plan get(int w, int h, bool forward) {
+    int nthreads = resolved_threads();
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!threads_initialised) {
+      fftwf_init_threads();
+      threads_initialised = true;
+    }
+    auto key = std::make_tuple(w, h, forward, nthreads);
+    auto it = plans.find(key);
+    if (it != plans.end()) return it->second;
+    // FFTW_ESTIMATE never touches the arrays, so scratch arrays of the right alignment suffice.
+    size_t nreal = size_t(w) * h, ncomplex = size_t(h) * (w / 2 + 1);
+    float* r = fftwf_alloc_real(nreal);
+    fftwf_complex* c = fftwf_alloc_complex(ncomplex);
+    fftwf_plan_with_nthreads(nthreads);
+    fftwf_plan p = forward ? fftwf_plan_dft_r2c_2d(h, w, r, c, FFTW_ESTIMATE)
+                           : fftwf_plan_dft_c2r_2d(h, w, c, r, FFTW_ESTIMATE);
+    fftwf_free(r);
+    fftwf_free(c);
+    if (!p) throw std::runtime_error("FFTW could not plan a " + std::to_string(w) + "x" + std::to_string(h) + " transform");
+    plans.emplace(key, p);
+    return p;
+  }
+};
+
+PlanCache& plan_cache() {
+  static PlanCache cache;
+  return cache;
+}
+
+struct AlignedReal {
+  float* p;
+  explicit AlignedReal(size_t n) : p(fftwf_alloc_real(n)) {
+    if (!p) throw std::bad_alloc();
+  }
+  ~AlignedReal() { fftwf_free(p); }
+};
+
+}  // namespace
+
+AlignedComplex::AlignedComplex(size_t n) : n_(n) {
+  p_ = reinterpret_cast<Complex*>(fftwf_alloc_complex(n));
+  if (!p_ && n) throw std::bad_alloc();
+  std::fill(p_, p_ + n, Complex(0.f));
+}
+
+AlignedComplex::AlignedComplex(const AlignedComplex& o) : AlignedComplex(o.n_) {
+  std::copy(o.p_, o.p_ + o.n_, p_);
+}
+
+AlignedComplex& AlignedComplex::operator=(const AlignedComplex& o) {
+  if (this != &o) *this = AlignedComplex(o);
+  return *this;
+}
+
+AlignedComplex& AlignedComplex::operator=(AlignedComplex&& o) noexcept {
+  std::swap(p_, o.p_);
+  std::swap(n_, o.n_);
+  return *this;
+}
+
+AlignedComplex::~AlignedComplex() { fftwf_free(p_); }
+
+Spectrum forward_fft(const Plane& p) {
+  Spectrum s;
+  s.width = p.width;
+  s.height = p.height;
+  s.bins = AlignedComplex(size_t(p.height) * s.cols());
+  AlignedReal in(p.size());
+  std::memcpy(in.p, p.px.data(), p.size() * sizeof(float));
+  fftwf_plan plan = plan_cache().get(p.width, p.height, true);
+  fftwf_execute_dft_r2c(plan, in.p, reinterpret_cast<fftwf_complex*>(s.bins.data()));
+  return s;
+}
+
+Plane inverse_fft(const Spectrum& s) {
+  // c2r overwrites its input, so it runs on a copy.
+  AlignedComplex scratch(s.bins);
+  AlignedReal out(size_t(s.width) * s.height);
+  fftwf_plan plan = plan_cache().get(s.width, s.height, false);
+  fftwf_execute_dft_c2r(plan, reinterpret_cast<fftwf_complex*>(scratch.data()), out.p);
+  Plane p(s.width, s.height);
+  const float scale = 1.f / float(size_t(s.width) * s.height);
+  for (size_t i = 0; i < p.size(); ++i) p.px[i] = out.p[i] * scale;
+  return p;
+}
+
+void set_fft_threads(int n) { g_threads.store(std::max(0, n)); }
+int fft_threads() { return resolved_threads(); }
+
+int fft_friendly_size(int n) {
+  for (int m = std::max(1, n);; ++m) {
+    int r = m;
+    for (int f : {2, 3, 5, 7})
+      while (r % f == 0) r /= f;
+    if (r == 1) return m;
+  }
+}
+
+}  // namespace sweep::post
