@@ -26,9 +26,15 @@ const char* boundary_name(Boundary b) {
   return "?";
 }
 
-Frame extended_frame(int width, int height, int psf_w, int psf_h, int* ext_w, int* ext_h) {
+Frame extended_frame(int width, int height, int psf_w, int psf_h, Boundary boundary, int* ext_w, int* ext_h) {
+  if (boundary == Boundary::Pad) {
+    // The mirror extension is periodic with period 2W x 2H: on that grid the wrap-around is seamless.
+    *ext_w = 2 * width;
+    *ext_h = 2 * height;
+    return Frame{width / 2, height / 2, width, height};
+  }
   // A margin of the PSF radius plus one pixel on each side keeps the blur of the frame from
-  // reaching round to the other side.
+  // reaching round to the other side; the taper hides the seam where the two margins meet.
   int mx = psf_w / 2 + 1, my = psf_h / 2 + 1;
   *ext_w = fft_friendly_size(width + 2 * mx);
   *ext_h = fft_friendly_size(height + 2 * my);

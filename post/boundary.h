@@ -3,7 +3,9 @@
 // across the whole frame. Extending the frame by at least the PSF radius moves the wrap-around
 // away from the image:
 //   periodic  no extension: the right model for synthetic circular blur;
-//   pad       mirror-reflected margins (continuous at the frame edge);
+//   pad       mirror (half-sample symmetric) extension to 2W x 2H: that extension is itself periodic,
+//             so there is no seam at all, and the frame edge is continuous (the classical
+//             "reflective boundary"; 4x the FFT area);
 //   taper     mirror margins cross-faded into their own circular blur, so that at the wrap-around
 //             seam the data is exactly what the circular blur model predicts (an "edge taper").
 #pragma once
@@ -25,9 +27,9 @@ struct Frame {
   int x0 = 0, y0 = 0, width = 0, height = 0;
 };
 
-// Extension sizes for a PSF of psf_w x psf_h: at least the PSF radius on every side, rounded up to
-// an FFT-friendly size.
-Frame extended_frame(int width, int height, int psf_w, int psf_h, int* ext_w, int* ext_h);
+// Extension for `boundary` (Pad or Taper) and a PSF of psf_w x psf_h: Pad doubles both sides;
+// Taper adds at least the PSF radius on every side, rounded up to an FFT-friendly size.
+Frame extended_frame(int width, int height, int psf_w, int psf_h, Boundary boundary, int* ext_w, int* ext_h);
 
 // Mirror (half-sample symmetric) extension of p to ext_w x ext_h with p at `frame`.
 Plane reflect_extend(const Plane& p, const Frame& frame, int ext_w, int ext_h);

@@ -14,7 +14,7 @@ Plane convolve_periodic(const Plane& x, const Spectrum& otf) {
 Plane convolve_plane(const Plane& x, const Plane& psf, Boundary boundary) {
   if (boundary == Boundary::Periodic) return convolve_periodic(x, optical_transfer_function(psf, x.width, x.height));
   int ew, eh;
-  Frame f = extended_frame(x.width, x.height, psf.width, psf.height, &ew, &eh);
+  Frame f = extended_frame(x.width, x.height, psf.width, psf.height, Boundary::Pad, &ew, &eh);
   Plane e = reflect_extend(x, f, ew, eh);
   return crop(convolve_periodic(e, optical_transfer_function(psf, ew, eh)), f);
 }

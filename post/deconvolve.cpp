@@ -14,7 +14,7 @@ Plane deconvolve_plane(const Plane& y, const Plane& psf, const DeconvolveOptions
   if (opts.boundary == Boundary::Periodic)
     return deconvolve_periodic(y, optical_transfer_function(psf, y.width, y.height), opts, report);
   int ew, eh;
-  Frame f = extended_frame(y.width, y.height, psf.width, psf.height, &ew, &eh);
+  Frame f = extended_frame(y.width, y.height, psf.width, psf.height, opts.boundary, &ew, &eh);
   Spectrum otf = optical_transfer_function(psf, ew, eh);
   Plane e = reflect_extend(y, f, ew, eh);
   if (opts.boundary == Boundary::Taper) e = taper_margins(e, f, otf);

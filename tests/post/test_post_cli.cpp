@@ -1,0 +1,90 @@
+// The post-processing subcommands as a user meets them: the `sweep` binary on files.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "post/convolve.h"
+#include "post_test_support.h"
+#include "renderer/image_io.h"
+
+using namespace sweep;
+using namespace sweep::post;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Files {
+  test::TempDir dir;
+  std::string image, psf;
+  Files() {
+    image = dir.file("image.exr");
+    psf = dir.file("psf.exr");
+    Image img(48, 40, {"B", "G", "R"});
+    Plane p = test::natural_like_image(48, 40, 13);
+    for (int c = 0; c < 3; ++c) img.set_plane(c, p.px);
+    img.metadata["sweep:camera.A"] = 100;
+    write_exr(image, img);
+    Plane k = test::disc_psf(2.0);
+    Image kimg(k.width, k.height, {"Y"});
+    kimg.data = k.px;
+    write_exr(psf, kimg);
+  }
+};
+
+int count_lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("convolve, noise, deconvolve and metrics run end to end and keep the header", "[post][cli]") {
+  Files f;
+  std::string blurred = f.dir.file("blurred.exr"), noisy = f.dir.file("noisy.exr"), out = f.dir.file("out.exr");
+  REQUIRE(test::run_sweep("convolve '" + f.image + "' --psf '" + f.psf + "' --boundary periodic -o '" + blurred + "'").exit_code == 0);
+  REQUIRE(test::run_sweep("noise '" + blurred + "' --gaussian 0.001 --seed 3 -o '" + noisy + "'").exit_code == 0);
+  auto r = test::run_sweep("deconvolve '" + noisy + "' --psf '" + f.psf +
+                           "' --prior powerlaw --noise-sigma 0.001 --boundary periodic -o '" + out + "'");
+  REQUIRE(r.exit_code == 0);
+  Image d = read_image(out);
+  CHECK(d.channels.size() == 3);
+  CHECK(d.metadata["sweep:camera.A"] == 100);
+  CHECK(d.metadata["sweep:deconvolve.method"] == "wiener");
+  CHECK(d.metadata["sweep:deconvolve.noise_sigma"].get<double>() == Approx(0.001));
+  auto before = nlohmann::json::parse(test::run_sweep("metrics '" + noisy + "' '" + f.image + "'").out);
+  auto after = nlohmann::json::parse(test::run_sweep("metrics '" + out + "' '" + f.image + "' --register --crop 2").out);
+  CHECK(after["psnr"].get<double>() > before["psnr"].get<double>());
+  CHECK(after["shift"].size() == 2);
+  CHECK(std::abs(after["shift"][0].get<double>()) < 0.05);  // a periodic Wiener result is not shifted
+}
+
+TEST_CASE("bad input: one-line error naming the file or flag, exit code 2, no output file", "[post][cli]") {
+  Files f;
+  std::string out = f.dir.file("out.exr");
+  struct Case {
+    std::string args, must_name;
+  } cases[] = {
+      {"deconvolve '" + f.dir.file("missing.exr") + "' --psf '" + f.psf + "' --nsr 0.01 --prior constant -o '" + out + "'", "missing.exr"},
+      {"deconvolve '" + f.image + "' --psf '" + f.dir.file("nopsf.exr") + "' --nsr 0.01 --prior constant -o '" + out + "'", "nopsf.exr"},
+      {"deconvolve '" + f.image + "' --psf '" + f.psf + "' --noise-sigma nan -o '" + out + "'", "--noise-sigma"},
+      {"deconvolve '" + f.image + "' --psf '" + f.psf + "' --prior constant --nsr -1 -o '" + out + "'", "--nsr"},
+      {"deconvolve '" + f.image + "' --psf '" + f.psf + "' --noise-sigma 0.01 --boundary mirror -o '" + out + "'", "--boundary"},
+      {"deconvolve '" + f.image + "' --psf '" + f.image + "' --noise-sigma 0.01 -o '" + out + "'", "image.exr"},  // 3-channel PSF
+      {"convolve '" + f.image + "' --psf '" + f.psf + "' --boundary taper -o '" + out + "'", "--boundary"},
+      {"noise '" + f.image + "' --gaussian nan --seed 1 -o '" + out + "'", "--gaussian"},
+      {"noise '" + f.image + "' --gaussian 0.1 --poisson -5 --seed 1 -o '" + out + "'", "--poisson"},
+      {"metrics '" + f.image + "' '" + f.image + "' --crop -3", "--crop"},
+      {"metrics '" + f.image + "' '" + f.dir.file("gone.exr") + "'", "gone.exr"},
+  };
+  for (const auto& c : cases) {
+    auto r = test::run_sweep(c.args);
+    INFO(c.args << "\nstderr: " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(count_lines(r.err) == 1);
+    CHECK(r.err.find(c.must_name) != std::string::npos);
+    CHECK(!fs::exists(out));
+  }
+}
