@@ -8,7 +8,7 @@ namespace sweep::post {
 Plane convolve_periodic(const Plane& x, const Spectrum& otf) {
   Spectrum s = forward_fft(x);
   for_each_bin(s, [&](int kx, int ky, Complex& v) { v *= otf.at(kx, ky); });
-  return inverse_fft(s);
+  return inverse_fft(std::move(s));
 }
 
 Plane convolve_plane(const Plane& x, const Plane& psf, Boundary boundary) {

@@ -1,34 +1,64 @@
 #include "post/deconvolve.h"
 
+#include <tbb/parallel_for.h>
+
 #include "post/psf.h"
 #include "post/richardson_lucy.h"
 
 namespace sweep::post {
+namespace {
 
-static Plane deconvolve_periodic(const Plane& y, const Spectrum& otf, const DeconvolveOptions& opts, nlohmann::json* report) {
-  if (opts.method == DeconvMethod::RichardsonLucy) return richardson_lucy_periodic(y, otf, opts.rl_iterations);
-  return wiener_deconvolve_periodic(y, otf, opts.wiener, report);
+// What every channel of one image shares: the extended grid and the OTF on it.
+struct Setup {
+  Frame frame;
+  int ext_w = 0, ext_h = 0;
+  Spectrum otf;
+};
+
+Setup prepare(const Plane& psf, int width, int height, Boundary boundary) {
+  Setup s;
+  if (boundary == Boundary::Periodic) {
+    s.frame = Frame{0, 0, width, height};
+    s.ext_w = width;
+    s.ext_h = height;
+  } else {
+    s.frame = extended_frame(width, height, psf.width, psf.height, boundary, &s.ext_w, &s.ext_h);
+  }
+  s.otf = optical_transfer_function(psf, s.ext_w, s.ext_h);
+  return s;
 }
 
+Plane deconvolve_prepared(const Plane& y, const Setup& s, const DeconvolveOptions& opts, nlohmann::json* report) {
+  Plane e = y;
+  if (opts.boundary != Boundary::Periodic) {
+    e = reflect_extend(y, s.frame, s.ext_w, s.ext_h);
+    if (opts.boundary == Boundary::Taper) e = taper_margins(e, s.frame, s.otf);
+  }
+  Plane x = opts.method == DeconvMethod::RichardsonLucy ? richardson_lucy_periodic(e, s.otf, opts.rl_iterations)
+                                                        : wiener_deconvolve_periodic(e, s.otf, opts.wiener, report);
+  return opts.boundary == Boundary::Periodic ? x : crop(x, s.frame);
+}
+
+}  // namespace
+
 Plane deconvolve_plane(const Plane& y, const Plane& psf, const DeconvolveOptions& opts, nlohmann::json* report) {
-  if (opts.boundary == Boundary::Periodic)
-    return deconvolve_periodic(y, optical_transfer_function(psf, y.width, y.height), opts, report);
-  int ew, eh;
-  Frame f = extended_frame(y.width, y.height, psf.width, psf.height, opts.boundary, &ew, &eh);
-  Spectrum otf = optical_transfer_function(psf, ew, eh);
-  Plane e = reflect_extend(y, f, ew, eh);
-  if (opts.boundary == Boundary::Taper) e = taper_margins(e, f, otf);
-  return crop(deconvolve_periodic(e, otf, opts, report), f);
+  return deconvolve_prepared(y, prepare(psf, y.width, y.height, opts.boundary), opts, report);
 }
 
 Image deconvolve_image(const Image& img, const Plane& psf, const DeconvolveOptions& opts) {
   Image out = img;
+  const Setup setup = prepare(psf, img.width, img.height, opts.boundary);
+  std::vector<nlohmann::json> reports(img.nchannels());
+  std::vector<Plane> results(img.nchannels());
+  // Channels are independent; each FFT is itself multi-threaded, and oneTBB and FFTW's threads
+  // share the cores between them.
+  tbb::parallel_for(0, img.nchannels(), [&](int c) {
+    results[c] = deconvolve_prepared(Plane(img.width, img.height, img.plane(c)), setup, opts, &reports[c]);
+  });
   nlohmann::json per_channel = nlohmann::json::object();
   for (int c = 0; c < img.nchannels(); ++c) {
-    nlohmann::json report;
-    Plane p(img.width, img.height, img.plane(c));
-    out.set_plane(c, deconvolve_plane(p, psf, opts, &report).px);
-    if (!report.is_null()) per_channel[img.channels[c]] = report;
+    out.set_plane(c, results[c].px);
+    if (!reports[c].is_null()) per_channel[img.channels[c]] = reports[c];
   }
   auto& md = out.metadata;
   const bool wiener = opts.method == DeconvMethod::Wiener;

@@ -69,13 +69,14 @@ struct AlignedReal {
 
 }  // namespace
 
-AlignedComplex::AlignedComplex(size_t n) : n_(n) {
+AlignedComplex::AlignedComplex(size_t n, Uninitialised) : n_(n) {
   p_ = reinterpret_cast<Complex*>(fftwf_alloc_complex(n));
   if (!p_ && n) throw std::bad_alloc();
-  std::fill(p_, p_ + n, Complex(0.f));
 }
 
-AlignedComplex::AlignedComplex(const AlignedComplex& o) : AlignedComplex(o.n_) {
+AlignedComplex::AlignedComplex(size_t n) : AlignedComplex(n, Uninitialised{}) { std::fill(p_, p_ + n, Complex(0.f)); }
+
+AlignedComplex::AlignedComplex(const AlignedComplex& o) : AlignedComplex(o.n_, Uninitialised{}) {
   std::copy(o.p_, o.p_ + o.n_, p_);
 }
 
@@ -96,7 +97,7 @@ Spectrum forward_fft(const Plane& p) {
   Spectrum s;
   s.width = p.width;
   s.height = p.height;
-  s.bins = AlignedComplex(size_t(p.height) * s.cols());
+  s.bins = AlignedComplex(size_t(p.height) * s.cols(), AlignedComplex::Uninitialised{});
   AlignedReal in(p.size());
   std::memcpy(in.p, p.px.data(), p.size() * sizeof(float));
   fftwf_plan plan = plan_cache().get(p.width, p.height, true);
@@ -104,12 +105,10 @@ Spectrum forward_fft(const Plane& p) {
   return s;
 }
 
-Plane inverse_fft(const Spectrum& s) {
-  // c2r overwrites its input, so it runs on a copy.
-  AlignedComplex scratch(s.bins);
+Plane inverse_fft(Spectrum s) {
   AlignedReal out(size_t(s.width) * s.height);
   fftwf_plan plan = plan_cache().get(s.width, s.height, false);
-  fftwf_execute_dft_c2r(plan, reinterpret_cast<fftwf_complex*>(scratch.data()), out.p);
+  fftwf_execute_dft_c2r(plan, reinterpret_cast<fftwf_complex*>(s.bins.data()), out.p);
   Plane p(s.width, s.height);
   const float scale = 1.f / float(size_t(s.width) * s.height);
   for (size_t i = 0; i < p.size(); ++i) p.px[i] = out.p[i] * scale;

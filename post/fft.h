@@ -16,7 +16,9 @@ using Complex = std::complex<float>;
 class AlignedComplex {
  public:
   AlignedComplex() = default;
-  explicit AlignedComplex(size_t n);
+  explicit AlignedComplex(size_t n);  // zero-filled
+  struct Uninitialised {};
+  AlignedComplex(size_t n, Uninitialised);  // for storage a transform overwrites at once
   AlignedComplex(const AlignedComplex& o);
   AlignedComplex& operator=(const AlignedComplex& o);
   AlignedComplex(AlignedComplex&& o) noexcept : p_(o.p_), n_(o.n_) { o.p_ = nullptr; o.n_ = 0; }
@@ -47,8 +49,9 @@ struct Spectrum {
 inline int signed_row_frequency(int ky, int height) { return ky <= height / 2 ? ky : ky - height; }
 
 Spectrum forward_fft(const Plane& p);
-// Normalised inverse: inverse_fft(forward_fft(p)) == p up to rounding.
-Plane inverse_fft(const Spectrum& s);
+// Normalised inverse: inverse_fft(forward_fft(p)) == p up to rounding. The c2r transform overwrites
+// its input, so a spectrum passed as an rvalue is used as the scratch space instead of a copy.
+Plane inverse_fft(Spectrum s);
 
 // Threads each FFT may use (0: all cores). Takes effect for plans created afterwards.
 void set_fft_threads(int n);

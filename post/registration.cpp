@@ -97,7 +97,7 @@ Plane apply_shift(const Plane& p, Shift s) {
     CD py = (H % 2 == 0 && ky == H / 2) ? CD(std::cos(std::numbers::pi * s.dy)) : std::polar(1.0, -kTwoPi * fy * s.dy / H);
     v = Complex(CD(v) * px * py);
   });
-  return inverse_fft(f);
+  return inverse_fft(std::move(f));
 }
 
 }  // namespace sweep::post

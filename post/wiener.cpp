@@ -48,7 +48,7 @@ Plane wiener_deconvolve_periodic(const Plane& y, const Spectrum& otf, const Wien
       *report = {{"prior", "powerlaw"}, {"powerlaw_c", prior.c}, {"powerlaw_gamma", prior.gamma},
                  {"powerlaw_bands", prior.bands_used}};
   }
-  return inverse_fft(s);
+  return inverse_fft(std::move(s));
 }
 
 }  // namespace sweep::post
