@@ -40,18 +40,18 @@ TEST_CASE("apply_shift by a whole pixel is an exact circular shift", "[post][reg
 }
 
 TEST_CASE("phase correlation recovers a known sub-pixel shift within 0.05 px", "[post][registration]") {
-  // 0.05 px is the brief's requirement; the refinement grid is 1/400 px, so what remains is the
+  // 0.05 px is the brief's requirement; the refinement grid is 1/4000 px, so what remains is the
   // data's own error (noise, and for the cropped case the non-periodic window edges).
   Plane ref = test::natural_like_image(128, 128, 6);
   for (Shift truth : {Shift{3.37, -1.62}, Shift{-0.25, 0.5}, Shift{10.8, 7.05}}) {
-    SECTION("circular shift with noise") {
+    {  // circular shift with noise
       Plane moved = noisy(apply_shift(ref, truth), 0.01, 11);
       Shift s = estimate_shift({moved}, {ref});
       INFO("truth " << truth.dx << ", " << truth.dy << "; found " << s.dx << ", " << s.dy);
       CHECK(std::abs(s.dx - truth.dx) < 0.05);
       CHECK(std::abs(s.dy - truth.dy) < 0.05);
     }
-    SECTION("two windows cut from a larger shifted image (not periodic)") {
+    {  // two windows cut from a larger shifted image (not periodic)
       Plane big = test::natural_like_image(192, 192, 7);
       Plane big_moved = apply_shift(big, truth);
       Frame window{32, 32, 128, 128};
@@ -68,9 +68,12 @@ TEST_CASE("registering then shifting back restores the reference", "[post][regis
   // A sub-pixel shift cannot be undone at the Nyquist frequency (that component is only scaled by
   // cos(pi s)), so the reference is first blurred by [1 2 1]/4 in x and y, whose OTF is 0 there.
   Plane ref = convolve_plane(test::natural_like_image(64, 64, 8), binomial_3x3(), Boundary::Periodic);
-  Plane moved = apply_shift(ref, Shift{-2.3, 4.6});
+  const Shift truth{-2.3, 4.6};
+  Plane moved = apply_shift(ref, truth);
+  // Undoing the true shift is exact up to float FFT rounding (~1e-7 per pixel, MSE ~1e-14).
+  CHECK(mean_squared_error(apply_shift(moved, Shift{-truth.dx, -truth.dy}), ref) < 1e-12);
+  // Undoing the estimated one leaves MSE ~ e^2 mean|grad|^2; the apodisation window biases the
+  // estimate of an exact circular shift by up to ~0.003 px, and mean|grad|^2 < 1 here, so < 1e-5.
   Shift s = estimate_shift({moved}, {ref});
-  Plane back = apply_shift(moved, Shift{-s.dx, -s.dy});
-  // Residual shift error e gives MSE ~ e^2 |grad|^2; with e < 1/400 px this is < 1e-6 here.
-  CHECK(mean_squared_error(back, ref) < 1e-6);
+  CHECK(mean_squared_error(apply_shift(moved, Shift{-s.dx, -s.dy}), ref) < 1e-5);
 }
