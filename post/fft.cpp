@@ -34,6 +34,9 @@ struct PlanCache {
     std::lock_guard<std::mutex> lock(mutex);
     if (!threads_initialised) {
       fftwf_init_threads();
+      // Our mutex only orders our own planning; this also protects FFTW's planner from any other
+      // code in the process that plans without taking it.
+      fftwf_make_planner_thread_safe();
       threads_initialised = true;
     }
     auto key = std::make_tuple(w, h, forward, nthreads);
