@@ -59,6 +59,12 @@ TEST_CASE("convolve, noise, deconvolve and metrics run end to end and keep the h
   CHECK(after["psnr"].get<double>() > before["psnr"].get<double>());
   CHECK(after["shift"].size() == 2);
   CHECK(std::abs(after["shift"][0].get<double>()) < 0.05);  // a periodic Wiener result is not shifted
+
+  std::string rl = f.dir.file("rl.exr");
+  REQUIRE(test::run_sweep("deconvolve '" + blurred + "' --psf '" + f.psf + "' --method rl --iterations 20 --boundary taper -o '" + rl + "'").exit_code == 0);
+  Image r2 = read_image(rl);
+  CHECK(r2.metadata["sweep:deconvolve.method"] == "rl");
+  CHECK(r2.metadata["sweep:deconvolve.iterations"] == 20);
 }
 
 TEST_CASE("bad input: one-line error naming the file or flag, exit code 2, no output file", "[post][cli]") {

@@ -8,6 +8,7 @@
 
 #include "post/convolve.h"
 #include "post/deconvolve.h"
+#include "post/image_prior.h"
 #include "post/metrics.h"
 #include "post/noise.h"
 #include "post/psf.h"
@@ -167,4 +168,22 @@ TEST_CASE("Richardson-Lucy sharpens a noiseless blur", "[post][rl]") {
   double rl = mean_squared_error(deconvolve_plane(y, psf, o), x), blurred = mean_squared_error(y, x);
   INFO("MSE RL " << rl << ", blurred " << blurred);
   CHECK(rl < 0.5 * blurred);
+}
+
+TEST_CASE("the power-law prior recovers the spectrum slope of its input", "[post][wiener]") {
+  // natural_like_image has DFT amplitude 1/|f| with random phases, so E|X(f)|^2 ~ |f|^-2: gamma = 2.
+  // The fit sees it through a blur (divided out by mean |H|^2 per band) and noise (subtracted);
+  // the band averages of 256^2 bins scatter by a few per cent, which moves the slope by < 0.1,
+  // so 0.15 is the tolerance.
+  Plane x = test::natural_like_image(256, 256, 14);
+  Plane psf = test::disc_psf(2.0);
+  const double sigma = 1e-3;
+  Plane y = with_gaussian_noise(convolve_plane(x, psf, Boundary::Periodic), sigma, 15);
+  Spectrum otf = optical_transfer_function(psf, 256, 256);
+  PowerLawSpectrum p = estimate_power_law(forward_fft(y), otf, double(y.size()) * sigma * sigma, std::nullopt);
+  INFO("gamma " << p.gamma << " from " << p.bands_used << " bands");
+  CHECK(p.gamma == Approx(2.0).margin(0.15));
+  CHECK(p.bands_used >= 10);
+  // With gamma given, only c is fitted and gamma is kept as given.
+  CHECK(estimate_power_law(forward_fft(y), otf, double(y.size()) * sigma * sigma, 2.5).gamma == 2.5);
 }
