@@ -1,8 +1,6 @@
-// The paper's Fig. 7 experiment (scripts/fig7 --quick) and its qualitative findings.
-// Both cases run ~1 min of CLI calls (each `sweep` start costs ~0.5 s), so they are [heavy].
-//   [fig7]          with the real `sweep psf`: skipped (WARN) until that command is registered,
-//                   so it switches itself on once the PSF generator is merged;
-//   [fig7-standin]  with the test-only stand-in generator tests/post/tools/standin_psf.py.
+// The paper's Fig. 7 experiment (scripts/fig7 --quick: one 256² image, s ∈ {0, S/2}, speeds
+// {0, M/2}, the three bokehs, PSFs from `sweep psf`) and its qualitative findings. About 30 s of
+// CLI calls on 2 cores.
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
@@ -12,16 +10,15 @@
 #include <tuple>
 
 #include "post_test_support.h"
-#include "renderer/command.h"
 
 namespace {
 
 using Key = std::tuple<std::string, double, double>;  // bokeh, s, speed
 
-std::map<Key, double> run_fig7(const std::string& psf_tool_args) {
+std::map<Key, double> run_fig7() {
   sweep::post::test::TempDir dir;
   std::string cmd = std::string("cd '") + SWEEP_SOURCE_DIR + "' && SWEEP='" + SWEEP_BINARY + "' /usr/bin/python3 scripts/fig7 '" +
-                    dir.path.string() + "' --quick " + psf_tool_args + " > '" + dir.file("log") + "' 2>&1";
+                    dir.path.string() + "' --quick > '" + dir.file("log") + "' 2>&1";
   int status = std::system(cmd.c_str());
   std::ifstream log(dir.file("log"));
   std::stringstream ls;
@@ -52,22 +49,22 @@ void check_findings(std::map<Key, double>& p) {
   auto at = [&](const char* b, double s, double v) { return p.at({b, s, v}); };
   for (double s : {0.0, 0.5}) {
     INFO("s = " << s);
-    // The conventional sweep deteriorates with speed. Measured with the stand-in: -11.7 dB at s = 0,
-    // -5.0 dB at s = S/2; 1 dB leaves room for a different (exact) PSF generator.
+    // The conventional sweep deteriorates with speed: measured -12.8 dB at s = 0 and -5.4 dB at
+    // s = S/2 (camera.png, 256²); a 1 dB margin is far below that and far above run-to-run noise.
     CHECK(at("disc", s, 50) < at("disc", s, 0) - 1.0);
     // The clipped bowl loses light (eta = 0.4375): never better than the ideal bowl. 0.05 dB allows
     // for the power-law prior being fitted to a different noisy input.
     CHECK(at("clipped_bowl", s, 0) <= at("bowl", s, 0) + 0.05);
     CHECK(at("clipped_bowl", s, 50) <= at("bowl", s, 50) + 0.05);
     // ... but keeps its motion invariance: its drop with speed stays within 2 dB of the bowl's
-    // (measured 1.1 and 0.0 dB) and below the disc's.
+    // (measured 1.5 and 0.4 dB) and below the disc's (12.8 and 5.4 dB).
     double drop_bowl = at("bowl", s, 0) - at("bowl", s, 50), drop_clipped = at("clipped_bowl", s, 0) - at("clipped_bowl", s, 50);
     double drop_disc = at("disc", s, 0) - at("disc", s, 50);
     CHECK(std::abs(drop_clipped - drop_bowl) < 2.0);
     CHECK(drop_clipped < drop_disc);
   }
   // Better worst case: the minimum PSNR over depths and speeds is higher for the bowl (the paper's
-  // main claim; measured 16.3 against 15.7 dB with the stand-in).
+  // main claim; measured 16.04 against 15.46 dB).
   auto worst = [&](const char* b) {
     double w = 1e9;
     for (auto& [k, v] : p)
@@ -79,18 +76,7 @@ void check_findings(std::map<Key, double>& p) {
 
 }  // namespace
 
-TEST_CASE("Fig. 7 with `sweep psf`: disc falls with speed, bowl has the better worst case, clipped bowl tracks it below", "[fig7][heavy]") {
-  bool have_psf = false;
-  for (auto& c : sweep::command_list()) have_psf |= c.name == "psf";
-  if (!have_psf) {
-    WARN("`sweep psf` is not registered yet: Fig. 7 test skipped until the PSF generator is merged");
-    return;
-  }
-  auto p = run_fig7("");
-  check_findings(p);
-}
-
-TEST_CASE("Fig. 7 driver with the stand-in PSF generator", "[fig7-standin][heavy]") {
-  auto p = run_fig7("--psf-tool tests/post/tools/standin_psf.py");
+TEST_CASE("Fig. 7 quick: disc falls with speed, bowl has the better worst case, clipped bowl tracks it below", "[fig7]") {
+  auto p = run_fig7();
   check_findings(p);
 }
