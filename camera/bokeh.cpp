@@ -1,18 +1,13 @@
 #include "camera/bokeh.h"
 
+#include "renderer/plugin.h"
+
 #include <cmath>
 #include <cstdlib>
 
 namespace sweep {
 
-std::unique_ptr<Bokeh> make_bokeh(Params& p) {
-  std::string type = p.get_string("type", "disc");
-  auto* f = BokehRegistry::instance().find(type);
-  if (!f) p.fail("type", "unknown bokeh \"" + type + "\": expected one of " + BokehRegistry::instance().joined_names());
-  auto b = (*f)(p);
-  p.check_unused();
-  return b;
-}
+std::unique_ptr<Bokeh> make_bokeh(Params& p) { return make_plugin<BokehRegistry>(p, "bokeh", "disc"); }
 
 std::unique_ptr<Bokeh> make_bokeh_from_spec(const std::string& spec) {
   // The part after ':' is the bokeh's one main parameter; numbers must parse whole.

@@ -1,16 +1,13 @@
 #include "camera/camera.h"
 
+#include "renderer/plugin.h"
+
 #include "renderer/motion.h"
 
 namespace sweep {
 
 std::unique_ptr<Camera> make_camera(Params& p, const FilmGeometry& film) {
-  std::string type = p.get_string("type", "pinhole");
-  auto* f = CameraRegistry::instance().find(type);
-  if (!f) p.fail("type", "unknown camera \"" + type + "\": expected one of " + CameraRegistry::instance().joined_names());
-  auto c = (*f)(p, film);
-  p.check_unused();
-  return c;
+  return make_plugin<CameraRegistry>(p, "camera", "pinhole", film);
 }
 
 Affine parse_camera_to_world(Params& p) {
