@@ -52,18 +52,27 @@ add_custom_command(
 # --- The library: every .cpp under the source folders except the CLI entry point and tools.
 file(GLOB_RECURSE SWEEP_SOURCES CONFIGURE_DEPENDS
   renderer/*.cpp camera/*.cpp integrators/*.cpp post/*.cpp)
-list(FILTER SWEEP_SOURCES EXCLUDE REGEX "/renderer/tools/|/renderer/main\\.cpp$")
+list(FILTER SWEEP_SOURCES EXCLUDE REGEX "/renderer/tools/|/renderer/oiio/|/renderer/main\\.cpp$")
 add_library(sweep_objs OBJECT ${SWEEP_SOURCES} ${SPECTRAL_TABLES_CPP})
 target_include_directories(sweep_objs PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(sweep_objs PUBLIC
   SWEEP_VERSION="${PROJECT_VERSION}"
   SWEEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(sweep_objs PUBLIC
-  embree TBB::tbb OpenEXR::OpenEXR OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json
-  tinyobjloader::tinyobjloader CLI11::CLI11 PkgConfig::FFTW3F ${FFTW3F_THREADS_LIB} Threads::Threads)
+  embree TBB::tbb OpenEXR::OpenEXR nlohmann_json::nlohmann_json
+  tinyobjloader::tinyobjloader CLI11::CLI11 PkgConfig::FFTW3F ${FFTW3F_THREADS_LIB} Threads::Threads ${CMAKE_DL_LIBS})
+
+# OpenImageIO (every format but EXR) lives in a module loaded on first use: Debian's OIIO links
+# ~260 shared libraries, which would cost every command most of a second at start-up.
+add_library(sweep_oiio MODULE renderer/oiio/oiio_module.cpp)
+target_include_directories(sweep_oiio PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(sweep_oiio PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+set_target_properties(sweep_oiio PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_compile_definitions(sweep_objs PRIVATE SWEEP_OIIO_MODULE="$<TARGET_FILE:sweep_oiio>")
 
 add_executable(sweep renderer/main.cpp)
 target_link_libraries(sweep PRIVATE sweep_objs)
+add_dependencies(sweep sweep_oiio)
 
 # --- Tests: one Catch2 binary; every TEST_CASE becomes a ctest test. Tests tagged [heavy] get the
 # ctest label "heavy" and are left out of the default run (README: ctest -L heavy runs them).

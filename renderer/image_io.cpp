@@ -7,7 +7,19 @@
 #include <cmath>
 #include <filesystem>
 
-#include <OpenImageIO/imageio.h>
+#include <dlfcn.h>
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfChromaticitiesAttribute.h>
+#include <OpenEXR/ImfDoubleAttribute.h>
+#include <OpenEXR/ImfFloatAttribute.h>
+#include <OpenEXR/ImfFloatVectorAttribute.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfIntAttribute.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStringAttribute.h>
 
 #include "renderer/error.h"
 
@@ -53,56 +65,168 @@ void AtomicOutput::commit() {
   committed_ = true;
 }
 
-Image read_image(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw InputError(path + ": cannot read image: " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  Image img(spec.width, spec.height, spec.channelnames);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.data.data()))
-    throw InputError(path + ": cannot read image: " + in->geterror());
-  for (const auto& p : spec.extra_attribs) {
-    std::string name = p.name().string();
-    if (p.type() == OIIO::TypeDesc::STRING) img.metadata[name] = std::string(p.get_string());
-    else if (p.type() == OIIO::TypeDesc::INT) img.metadata[name] = p.get_int();
-    else if (p.type() == OIIO::TypeDesc::FLOAT) img.metadata[name] = p.get_float();
-    else if (p.type() == OIIO::TypeDesc::DOUBLE) img.metadata[name] = double(p.get_float());
-    else if (p.type().basetype == OIIO::TypeDesc::FLOAT && p.type().aggregate == 1 && p.type().arraylen > 0) {
-      const float* f = (const float*)p.data();
-      img.metadata[name] = std::vector<float>(f, f + p.type().arraylen);
-    }
-  }
-  in->close();
-  return img;
+namespace {
+
+// ---- EXR through OpenEXR directly (fast to load; the common case).
+
+// Attributes OpenEXR itself manages; not metadata of ours.
+bool is_structural_attribute(const std::string& n) {
+  static const char* names[] = {"channels", "compression", "dataWindow", "displayWindow", "lineOrder",
+                                "pixelAspectRatio", "screenWindowCenter", "screenWindowWidth", "tiles", "type",
+                                "version", "chunkCount", "name"};
+  for (const char* k : names)
+    if (n == k) return true;
+  return false;
 }
 
-static void add_metadata(OIIO::ImageSpec& spec, const nlohmann::json& md) {
+// OpenEXR stores channels sorted by name; put R, G, B, A first (as OIIO does), so code and users
+// that expect RGB order get it. Lookups by name work either way.
+std::vector<std::string> display_order(std::vector<std::string> names) {
+  std::vector<std::string> out;
+  for (const char* c : {"R", "G", "B", "A"})
+    for (auto& n : names)
+      if (n == c) out.push_back(n);
+  for (auto& n : names)
+    if (std::find(out.begin(), out.end(), n) == out.end()) out.push_back(n);
+  return out;
+}
+
+Image read_exr(const std::string& path) {
+  try {
+    Imf::InputFile in(path.c_str());
+    const Imf::Header& h = in.header();
+    Imath::Box2i dw = h.dataWindow();
+    int w = dw.max.x - dw.min.x + 1, ht = dw.max.y - dw.min.y + 1;
+    std::vector<std::string> names;
+    for (auto it = h.channels().begin(); it != h.channels().end(); ++it) names.push_back(it.name());
+    Image img(w, ht, display_order(names));
+    const size_t nc = img.channels.size(), xs = nc * sizeof(float), ys = size_t(w) * xs;
+    Imf::FrameBuffer fb;
+    char* base = (char*)img.data.data() - dw.min.x * xs - dw.min.y * ys;
+    for (size_t c = 0; c < nc; ++c)
+      fb.insert(img.channels[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys));
+    in.setFrameBuffer(fb);
+    in.readPixels(dw.min.y, dw.max.y);
+    for (auto it = h.begin(); it != h.end(); ++it) {
+      std::string n = it.name();
+      if (is_structural_attribute(n)) continue;
+      const Imf::Attribute& a = it.attribute();
+      if (auto* v = dynamic_cast<const Imf::StringAttribute*>(&a)) img.metadata[n] = v->value();
+      else if (auto* v = dynamic_cast<const Imf::IntAttribute*>(&a)) img.metadata[n] = v->value();
+      else if (auto* v = dynamic_cast<const Imf::FloatAttribute*>(&a)) img.metadata[n] = v->value();
+      else if (auto* v = dynamic_cast<const Imf::DoubleAttribute*>(&a)) img.metadata[n] = v->value();
+      else if (auto* v = dynamic_cast<const Imf::FloatVectorAttribute*>(&a)) img.metadata[n] = v->value();
+      else if (auto* v = dynamic_cast<const Imf::ChromaticitiesAttribute*>(&a)) {
+        const Imf::Chromaticities& c = v->value();
+        img.metadata[n] = {c.red.x, c.red.y, c.green.x, c.green.y, c.blue.x, c.blue.y, c.white.x, c.white.y};
+      }
+    }
+    return img;
+  } catch (const std::exception& e) {
+    throw InputError(path + ": cannot read EXR: " + e.what());
+  }
+}
+
+void add_exr_metadata(Imf::Header& header, const nlohmann::json& md) {
   for (auto it = md.begin(); it != md.end(); ++it) {
+    const std::string& k = it.key();
     const auto& v = it.value();
-    if (v.is_string()) spec.attribute(it.key(), v.get<std::string>());
-    else if (v.is_number_integer()) spec.attribute(it.key(), int(v.get<long long>()));
-    else if (v.is_number()) spec.attribute(it.key(), float(v.get<double>()));
-    else if (v.is_boolean()) spec.attribute(it.key(), int(v.get<bool>()));
-    else if (v.is_array() && !v.empty() && std::all_of(v.begin(), v.end(), [](const auto& e) { return e.is_number(); })) {
+    bool numeric_array = v.is_array() && !v.empty() &&
+                         std::all_of(v.begin(), v.end(), [](const auto& e) { return e.is_number(); });
+    if (k == "chromaticities" && numeric_array && v.size() == 8) {
+      Imf::Chromaticities c({v[0].get<float>(), v[1].get<float>()}, {v[2].get<float>(), v[3].get<float>()},
+                            {v[4].get<float>(), v[5].get<float>()}, {v[6].get<float>(), v[7].get<float>()});
+      header.insert(k, Imf::ChromaticitiesAttribute(c));
+    } else if (v.is_string()) header.insert(k, Imf::StringAttribute(v.get<std::string>()));
+    else if (v.is_number_integer()) header.insert(k, Imf::IntAttribute(int(v.get<long long>())));
+    else if (v.is_number()) header.insert(k, Imf::FloatAttribute(v.get<float>()));
+    else if (v.is_boolean()) header.insert(k, Imf::IntAttribute(int(v.get<bool>())));
+    else if (numeric_array) {
       std::vector<float> f;
       for (auto& e : v) f.push_back(e.get<float>());
-      spec.attribute(it.key(), OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, int(f.size())), f.data());
-    } else spec.attribute(it.key(), v.dump());
+      header.insert(k, Imf::FloatVectorAttribute(f));
+    } else header.insert(k, Imf::StringAttribute(v.dump()));
   }
+}
+
+// ---- Everything else through the OIIO module, loaded on first use.
+
+struct OiioModule {
+  bool (*read)(const char*, Image*, std::string*) = nullptr;
+  bool (*write_rgb8)(const char*, int, int, const unsigned char*, std::string*) = nullptr;
+};
+
+const OiioModule& oiio() {
+  static const OiioModule m = [] {
+    // Beside the running executable (sweep and the tests are built into one folder), else where
+    // the build put it.
+    std::vector<std::string> candidates;
+    std::error_code ec;
+    auto exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) candidates.push_back((exe.parent_path() / "libsweep_oiio.so").string());
+    candidates.push_back(SWEEP_OIIO_MODULE);
+    std::string errors;
+    for (auto& c : candidates) {
+      if (void* h = dlopen(c.c_str(), RTLD_NOW | RTLD_LOCAL)) {
+        OiioModule r;
+        r.read = (bool (*)(const char*, Image*, std::string*))dlsym(h, "sweep_oiio_read");
+        r.write_rgb8 = (bool (*)(const char*, int, int, const unsigned char*, std::string*))dlsym(h, "sweep_oiio_write_rgb8");
+        if (r.read && r.write_rgb8) return r;
+      }
+      const char* e = dlerror();
+      errors += std::string(" ") + (e ? e : c + ": missing symbols");
+    }
+    throw std::runtime_error("cannot load the OpenImageIO module libsweep_oiio.so:" + errors);
+  }();
+  return m;
+}
+
+bool has_exr_extension(const std::string& path) {
+  std::string e = fs::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return e == ".exr";
+}
+
+}  // namespace
+
+Image read_image(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(path + ": cannot read image: no such file");
+  if (has_exr_extension(path)) return read_exr(path);
+  Image img;
+  std::string err;
+  if (!oiio().read(path.c_str(), &img, &err)) throw InputError(path + ": cannot read image: " + err);
+  return img;
 }
 
 void write_exr(const std::string& path, const Image& img, PixelType type) {
   AtomicOutput out(path);
-  OIIO::ImageSpec spec(img.width, img.height, img.nchannels(),
-                       type == PixelType::Half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
-  spec.channelnames = img.channels;
-  spec.attribute("compression", "zip");
-  add_metadata(spec, img.metadata);
-  auto o = OIIO::ImageOutput::create(out.temp_path());
-  if (!o || !o->open(out.temp_path(), spec))
-    throw InputError(path + ": cannot write EXR: " + OIIO::geterror());
-  if (!o->write_image(OIIO::TypeDesc::FLOAT, img.data.data()))
-    throw InputError(path + ": cannot write EXR: " + o->geterror());
-  o->close();
+  try {
+    Imf::Header header(img.width, img.height);
+    header.compression() = Imf::ZIP_COMPRESSION;
+    const bool half = type == PixelType::Half;
+    for (auto& c : img.channels) header.channels().insert(c, Imf::Channel(half ? Imf::HALF : Imf::FLOAT));
+    add_exr_metadata(header, img.metadata);
+    const size_t nc = img.channels.size();
+    std::vector<Imath::half> halves;
+    Imf::FrameBuffer fb;
+    if (half) {
+      halves.resize(img.data.size());
+      for (size_t i = 0; i < halves.size(); ++i) halves[i] = Imath::half(img.data[i]);
+      for (size_t c = 0; c < nc; ++c)
+        fb.insert(img.channels[c], Imf::Slice(Imf::HALF, (char*)(halves.data() + c), nc * sizeof(Imath::half),
+                                              size_t(img.width) * nc * sizeof(Imath::half)));
+    } else {
+      for (size_t c = 0; c < nc; ++c)
+        fb.insert(img.channels[c], Imf::Slice(Imf::FLOAT, (char*)(img.data.data() + c), nc * sizeof(float),
+                                              size_t(img.width) * nc * sizeof(float)));
+    }
+    Imf::OutputFile file(out.temp_path().c_str(), header);
+    file.setFrameBuffer(fb);
+    file.writePixels(img.height);
+  } catch (const std::exception& e) {
+    throw InputError(path + ": cannot write EXR: " + e.what());
+  }
   out.commit();
 }
 
@@ -126,11 +250,9 @@ void write_png_preview(const std::string& path, const Image& rgb, float exposure
         px[(size_t(y) * rgb.width + x) * 3 + c] = (unsigned char)std::lround(srgb_encode(v) * 255.f);
       }
     }
-  OIIO::ImageSpec spec(rgb.width, rgb.height, 3, OIIO::TypeDesc::UINT8);
-  auto o = OIIO::ImageOutput::create(out.temp_path());
-  if (!o || !o->open(out.temp_path(), spec)) throw InputError(path + ": cannot write PNG: " + OIIO::geterror());
-  o->write_image(OIIO::TypeDesc::UINT8, px.data());
-  o->close();
+  std::string err;
+  if (!oiio().write_rgb8(out.temp_path().c_str(), rgb.width, rgb.height, px.data(), &err))
+    throw InputError(path + ": cannot write PNG: " + err);
   out.commit();
 }
 

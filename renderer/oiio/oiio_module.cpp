@@ -1,0 +1,41 @@
+// The OpenImageIO side of image I/O, built as a module that renderer/image_io.cpp loads with
+// dlopen only when a file is not EXR (PNG previews, textures, test photographs). Debian's OIIO
+// links some 260 shared libraries whose loading costs most of a second; commands that touch only
+// EXR files (render, psf, deconvolve, metrics, ...) never pay it.
+#include <OpenImageIO/imageio.h>
+
+#include "renderer/image_io.h"
+
+extern "C" {
+
+// Reads any format OIIO knows into `out` as float; on failure returns false with a message.
+bool sweep_oiio_read(const char* path, sweep::Image* out, std::string* err) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) {
+    *err = OIIO::geterror();
+    return false;
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  *out = sweep::Image(spec.width, spec.height, spec.channelnames);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, out->data.data())) {
+    *err = in->geterror();
+    return false;
+  }
+  in->close();
+  return true;
+}
+
+// Writes an 8-bit RGB image in the format the extension names (PNG for previews).
+bool sweep_oiio_write_rgb8(const char* path, int width, int height, const unsigned char* rgb, std::string* err) {
+  OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
+  auto o = OIIO::ImageOutput::create(path);
+  if (!o || !o->open(path, spec)) {
+    *err = OIIO::geterror();
+    return false;
+  }
+  bool ok = o->write_image(OIIO::TypeDesc::UINT8, rgb);
+  if (!ok) *err = o->geterror();
+  o->close();
+  return ok;
+}
+}
