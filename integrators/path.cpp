@@ -17,6 +17,7 @@ class PathIntegrator final : public Integrator {
   SampledSpectrum Li(const Scene& scene, const Ray& camera_ray, SampledWavelengths& w, Sampler& sampler,
                      TraceStats& stats, std::span<float>) const override {
     SampledSpectrum L(0.f), beta(1.f);
+    float eta_scale = 1;   // product of η² over refractions: Russian roulette ignores the 1/η² of radiance
     Ray ray = camera_ray;
     bool specular = true;  // the previous vertex was the camera or a delta lobe: no MIS
     float prev_pdf = 0;
@@ -98,13 +99,14 @@ class PathIntegrator final : public Integrator {
         if (bs->wi.z * wo.z > 0) break;
       }
       beta *= bs->f * (std::abs(bs->wi.z) / bs->pdf);
+      eta_scale *= bs->eta * bs->eta;
       specular = bs->delta;
       prev_pdf = bs->pdf;
       prev_p = hit.p;
       ray = Ray{offset_ray_origin(hit.p, hit.ng, wi_world), wi_world, std::numeric_limits<float>::infinity(), time};
 
       if (depth + 1 >= rr_depth_) {
-        float q = std::min(1.f, beta.max());
+        float q = std::min(1.f, beta.max() * eta_scale);
         if (sampler.get_1d() >= q) break;
         beta *= 1 / q;
       }

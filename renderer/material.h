@@ -17,6 +17,9 @@ struct BsdfSample {
   Vec3 wi;             // local frame
   float pdf = 0;       // solid-angle density; for a delta lobe the discrete probability
   bool delta = false;  // a specular event: no light sampling, no MIS
+  // For a refraction, the relative index η_t/η_i the path crossed (f then carries 1/η²); the
+  // integrator multiplies it back out for Russian roulette only. 1 for everything else.
+  float eta = 1;
 };
 
 class Material {
