@@ -81,7 +81,15 @@ SpectrumPtr parse_spectrum(Params& owner, const std::string& key, SpectrumKind k
 }
 
 TexturePtr parse_spectrum_texture(Params& owner, const std::string& key, SpectrumKind kind) {
-  return make_constant_texture(parse_spectrum(owner, key, kind));
+  const json& v = owner.get_json(key);
+  if (!v.is_object() || !v.contains("texture")) return make_constant_texture(parse_spectrum(owner, key, kind));
+  Params p(v, owner.file(), owner.path_of(key));
+  std::string type = p.get_string("texture");
+  auto* f = TextureRegistry::instance().find(type);
+  if (!f) p.fail("texture", "unknown texture \"" + type + "\": expected one of " + TextureRegistry::instance().joined_names());
+  TexturePtr t = (*f)(p, kind);
+  p.check_unused();
+  return t;
 }
 
 }  // namespace sweep

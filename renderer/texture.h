@@ -1,5 +1,6 @@
-// Spectral textures: what a material parameter evaluates to at a shading point. Constant spectra
-// for now; image and procedural textures plug in here (one file each) without touching materials.
+// Spectral textures: what a material parameter evaluates to at a shading point. Constant spectra,
+// and image and procedural textures as plugins (renderer/textures/*.cpp, one file each, registered
+// by the "texture" name a scene file gives), so materials never need to know which.
 #pragma once
 #include <memory>
 
@@ -34,7 +35,12 @@ enum class SpectrumKind { Albedo, Unbounded, Illuminant };
 //   {"spectrum": [[nm, v], ...]}           piecewise linear
 // Albedo values must lie in [0, 1].
 SpectrumPtr parse_spectrum(Params& owner, const std::string& key, SpectrumKind kind);
+// Any of the above (a constant texture), or {"texture": "<plugin>", ...} for a varying one
+// ("image", "checker").
 TexturePtr parse_spectrum_texture(Params& owner, const std::string& key, SpectrumKind kind);
 TexturePtr make_constant_texture(SpectrumPtr s);
+
+// Texture plugins: the factory gets the texture's own object and the kind of value it stands for.
+using TextureRegistry = Registry<SpectrumTexture, Params&, SpectrumKind>;
 
 }  // namespace sweep

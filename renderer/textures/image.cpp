@@ -1,0 +1,110 @@
+// Texture "image": a bitmap read with OpenImageIO, bilinearly filtered in uv.
+//   {"texture": "image", "file": "wood.png", "encoding": "srgb" | "linear", "wrap": "repeat",
+//    "scale": 1}
+// `encoding`: how the file's values map to linear sRGB (default "srgb" for 8/16-bit formats such
+// as PNG and JPEG, "linear" for EXR/HDR). `wrap`: repeat | clamp | mirror. `scale` multiplies
+// the linear RGB. uv (0,0) is the image's bottom-left corner, (1,1) its top-right. A one- or
+// two-channel image is grey. Each texel's RGB is upsampled to a sigmoid spectrum once at load
+// (reflectances clamped to [0,1]; unbounded values scaled as make_rgb_unbounded does), and the
+// four nearest texels' spectra are blended at the sampled wavelengths.
+#include <filesystem>
+
+#include "renderer/color.h"
+#include "renderer/image_io.h"
+#include "renderer/rgb_to_spectrum.h"
+#include "renderer/texture.h"
+
+namespace sweep {
+namespace {
+
+enum class Wrap { Repeat, Clamp, Mirror };
+
+float srgb_to_linear(float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f); }
+
+class ImageTexture final : public SpectrumTexture {
+ public:
+  ImageTexture(const Image& img, bool srgb, Wrap wrap, float scale, SpectrumKind kind)
+      : w_(img.width), h_(img.height), wrap_(wrap) {
+    texels_.resize(size_t(w_) * h_);
+    const int nc = img.nchannels();
+    for (int y = 0; y < h_; ++y)
+      for (int x = 0; x < w_; ++x) {
+        Vec3 rgb;
+        for (int c = 0; c < 3; ++c) {
+          float v = img.at(x, y, nc >= 3 ? c : 0);
+          if (srgb) v = srgb_to_linear(v);
+          v *= scale;
+          rgb[c] = std::isfinite(v) ? std::max(0.f, v) : 0.f;
+        }
+        Texel& t = texels_[size_t(y) * w_ + x];
+        float m = std::max({rgb.x, rgb.y, rgb.z});
+        if (kind == SpectrumKind::Albedo) {
+          for (int c = 0; c < 3; ++c) rgb[c] = std::min(rgb[c], 1.f);
+          t.scale = 1;
+          t.poly = rgb_to_sigmoid(rgb);
+          max_ = std::max(max_, std::min(m, 1.f));
+        } else {
+          t.scale = 2 * m;
+          if (m > 0) t.poly = rgb_to_sigmoid(rgb / t.scale);
+          max_ = std::max(max_, m);
+        }
+      }
+  }
+
+  SampledSpectrum evaluate(const TextureContext& tc, const SampledWavelengths& w) const override {
+    // Texel centres sit at half-integer coordinates.
+    float fx = tc.uv.x * w_ - 0.5f, fy = (1 - tc.uv.y) * h_ - 0.5f;
+    int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
+    float tx = fx - x0, ty = fy - y0;
+    SampledSpectrum s(0.f);
+    const float wts[4] = {(1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty};
+    for (int k = 0; k < 4; ++k) {
+      if (wts[k] == 0) continue;
+      const Texel& t = texel(x0 + (k & 1), y0 + (k >> 1));
+      for (int i = 0; i < kNumWavelengths; ++i) s[i] += wts[k] * t.scale * t.poly(w.lambda[i]);
+    }
+    return s;
+  }
+  float max_value() const override { return max_; }
+
+ private:
+  struct Texel {
+    SigmoidPolynomial poly{0, 0, -std::numeric_limits<float>::infinity()};  // zero everywhere
+    float scale = 0;
+  };
+  static int wrap_index(int i, int n, Wrap wrap) {
+    switch (wrap) {
+      case Wrap::Clamp: return std::clamp(i, 0, n - 1);
+      case Wrap::Mirror: {
+        int m = ((i % (2 * n)) + 2 * n) % (2 * n);
+        return m < n ? m : 2 * n - 1 - m;
+      }
+      default: return ((i % n) + n) % n;
+    }
+  }
+  const Texel& texel(int x, int y) const {
+    return texels_[size_t(wrap_index(y, h_, wrap_)) * w_ + wrap_index(x, w_, wrap_)];
+  }
+  int w_, h_;
+  Wrap wrap_;
+  std::vector<Texel> texels_;
+  float max_ = 0;
+};
+
+TextureRegistry::Registration reg("image", [](Params& p, SpectrumKind kind) -> std::unique_ptr<SpectrumTexture> {
+  if (kind == SpectrumKind::Illuminant) p.fail("texture", "image textures are for material parameters, not emission");
+  std::string file = p.get_file("file");
+  std::string ext = std::filesystem::path(file).extension().string();
+  for (auto& c : ext) c = char(std::tolower(c));
+  bool linear_default = ext == ".exr" || ext == ".hdr" || ext == ".pfm";
+  bool srgb = p.get_enum("encoding", {"srgb", "linear"}, linear_default ? "linear" : "srgb") == "srgb";
+  std::string wrap = p.get_enum("wrap", {"repeat", "clamp", "mirror"}, "repeat");
+  float scale = p.get_float("scale", 1.0, Range::non_negative());
+  Image img = read_image(file);
+  if (img.width <= 0 || img.height <= 0) p.fail("file", "empty image");
+  Wrap w = wrap == "clamp" ? Wrap::Clamp : wrap == "mirror" ? Wrap::Mirror : Wrap::Repeat;
+  return std::make_unique<ImageTexture>(img, srgb, w, scale, kind);
+});
+
+}  // namespace
+}  // namespace sweep
