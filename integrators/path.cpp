@@ -1,9 +1,12 @@
 // Integrator "path": unidirectional path tracing with next-event estimation and multiple
 // importance sampling (power heuristic) between light and BSDF sampling, Russian roulette and a
 // maximum depth.
-//   {"type": "path", "max_depth": 5, "rr_depth": 3}
+//   {"type": "path", "max_depth": 5, "rr_depth": 3, "aovs": []}
+// "aovs" lists AOV groups (Z, N, albedo, objectId, motion; integrators/aov_writer.h) written from
+// the camera ray's first hit beside the beauty pass.
 // max_depth counts scattering events: max_depth 1 gives direct lighting only (pbrt-v4's convention).
 // Russian roulette starts after rr_depth bounces, survival probability min(1, max throughput).
+#include "integrators/aov_writer.h"
 #include "integrators/integrator.h"
 #include "renderer/scene.h"
 
@@ -12,10 +15,10 @@ namespace {
 
 class PathIntegrator final : public Integrator {
  public:
-  PathIntegrator(int max_depth, int rr_depth) : max_depth_(max_depth), rr_depth_(rr_depth) {}
+  PathIntegrator(int max_depth, int rr_depth, Params& p) : max_depth_(max_depth), rr_depth_(rr_depth), aovs_(p, "aovs") {}
 
   SampledSpectrum Li(const Scene& scene, const Ray& camera_ray, SampledWavelengths& w, Sampler& sampler,
-                     TraceStats& stats, std::span<float>) const override {
+                     TraceStats& stats, std::span<float> aov) const override {
     SampledSpectrum L(0.f), beta(1.f);
     float eta_scale = 1;   // product of η² over refractions: Russian roulette ignores the 1/η² of radiance
     Ray ray = camera_ray;
@@ -26,7 +29,9 @@ class PathIntegrator final : public Integrator {
     for (int depth = 0;; ++depth) {
       SurfaceHit hit;
       ++stats.rays;
-      if (!scene.accel.intersect(ray, hit)) {
+      const bool found = scene.accel.intersect(ray, hit);
+      if (depth == 0 && !aovs_.empty()) aovs_.write(scene, ray, found ? &hit : nullptr, w, aov);
+      if (!found) {
         for (const Light* env : scene.environment_lights) {
           SampledSpectrum Le = env->environment(ray.d, w);
           if (specular) {
@@ -114,7 +119,12 @@ class PathIntegrator final : public Integrator {
     return L;
   }
 
-  json describe() const override { return {{"type", "path"}, {"max_depth", max_depth_}, {"rr_depth", rr_depth_}}; }
+  std::vector<std::string> aov_channels() const override { return aovs_.channels(); }
+  json describe() const override {
+    json j = {{"type", "path"}, {"max_depth", max_depth_}, {"rr_depth", rr_depth_}};
+    if (!aovs_.empty()) j["aovs"] = aovs_.groups();
+    return j;
+  }
 
  private:
   static int light_index(const Scene& scene, const Light* l) {
@@ -123,12 +133,13 @@ class PathIntegrator final : public Integrator {
     return 0;
   }
   int max_depth_, rr_depth_;
+  AovWriter aovs_;
 };
 
 IntegratorRegistry::Registration reg("path", [](Params& p) -> std::unique_ptr<Integrator> {
   int max_depth = p.get_int("max_depth", 5, Range::at_least(0));
   int rr_depth = p.get_int("rr_depth", 3, Range::at_least(1));
-  return std::make_unique<PathIntegrator>(max_depth, rr_depth);
+  return std::make_unique<PathIntegrator>(max_depth, rr_depth, p);
 });
 
 }  // namespace
