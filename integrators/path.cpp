@@ -76,8 +76,10 @@ class PathIntegrator final : public Integrator {
         if (auto ls = light.sample(hit.p, time, ul, w)) {
           Vec3 wi = frame.to_local(ls->wi);
           SampledSpectrum f = mat.eval(tc, wo, wi, w);
-          // Shading normals must not let light leak through the geometric surface.
-          if (!f.is_black() && dot(ls->wi, hit.ng) * dot(wo_world, hit.ng) > 0) {
+          // Shading normals must not let light leak through the geometric surface: the light's
+          // direction must be a reflection (or a transmission) by both normals alike.
+          bool geometric_reflection = dot(ls->wi, hit.ng) * dot(wo_world, hit.ng) > 0;
+          if (!f.is_black() && geometric_reflection == (wi.z * wo.z > 0)) {
             Vec3 o = offset_ray_origin(hit.p, hit.ng, ls->wi);
             float tmax = std::isinf(ls->dist) ? std::numeric_limits<float>::infinity() : ls->dist * (1 - 1e-3f);
             ++stats.shadow_rays;
