@@ -113,7 +113,7 @@ TEST_CASE("rough conductor: VNDF sampling matches pdf() (chi-square) and agrees 
       if (std::abs(s->pdf - m->pdf(tc, c.wo, s->wi, w)) > 1e-3f * s->pdf) ++mismatches;
       if (std::abs(s->f[0] - m->eval(tc, c.wo, s->wi, w)[0]) > 1e-3f * s->f[0]) ++mismatches;
       return direction_to_chi2(s->wi);
-    }, integrate_pdf([&](double ct, double phi) { return m->pdf(tc, c.wo, chi2_to_direction(ct, phi), w); }, 6));
+    }, integrate_pdf([&](double ct, double phi) { return m->pdf(tc, c.wo, chi2_to_direction(ct, phi), w); }, 12));
     INFO(j.dump() << " wo.z " << c.wo.z << ": " << r.summary());
     CHECK(mismatches == 0);
     CHECK(r.p_value > kAlpha);

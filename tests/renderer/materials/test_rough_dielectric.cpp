@@ -57,7 +57,7 @@ TEST_CASE("rough dielectric: sampling matches pdf() on both sides (chi-square)",
       if (std::abs(s->pdf - m->pdf({}, c.wo, s->wi, w)) > 1e-3f * s->pdf) ++mismatches;
       if (std::abs(s->f[0] - m->eval({}, c.wo, s->wi, w)[0]) > 1e-3f * s->f[0]) ++mismatches;
       return direction_to_chi2(s->wi);
-    }, integrate_pdf([&](double ct, double phi) { return m->pdf({}, c.wo, chi2_to_direction(ct, phi), w); }, 6));
+    }, integrate_pdf([&](double ct, double phi) { return m->pdf({}, c.wo, chi2_to_direction(ct, phi), w); }, 12));
     INFO("alpha " << c.alpha << " wo.z " << c.wo.z << ": " << r.summary());
     CHECK(mismatches == 0);
     CHECK(r.p_value > kAlpha);
