@@ -3,7 +3,9 @@
 // tracer writing the same channels beside its beauty pass.
 #include <catch2/catch.hpp>
 
+#include "integrators/aov_writer.h"
 #include "integrators/integrator.h"
+#include "renderer/sampler.h"
 #include "renderer/scene.h"
 #include "tests/support/scenes.h"
 
@@ -108,4 +110,25 @@ TEST_CASE("motion AOV of a moving sphere is its velocity projected to the image"
   j["objects"][0].erase("motion");
   Image still = render_scene(*scene_from(j), 2);
   CHECK(ch(still, "motion.X", res / 2, res / 2) == 0);
+}
+
+TEST_CASE("AOV image motion equals the thin-lens camera's own image motion m", "[aov][motion]") {
+  // The focus-sweep/thin-lens camera defines m (raster px/s, y down) for its dictionary; the AOV
+  // projects with the camera's pixel_scale and world_to_camera: both must agree for any point.
+  json j = {{"film", {{"resolution", {64, 48}}}},
+            {"camera", {{"type", "thin_lens"}, {"fov", 35}, {"aperture_radius", 0.02}, {"focus_distance", 2},
+                        {"look_at", {{"eye", {0.3, 1, 3}}, {"target", {0, 0.8, 0}}}}}},
+            {"objects", {{{"name", "x"}, {"shape", {{"type", "sphere"}, {"radius", 0.1}}}, {"material", {{"type", "diffuse"}}}}}}};
+  auto s = scene_from(j);
+  float k = s->camera->describe()["pixel_scale"].get<float>();
+  Pcg32 rng(4);
+  for (int i = 0; i < 20; ++i) {
+    Vec3 p{rng.next_float() - 0.5f, 0.5f + rng.next_float(), rng.next_float() - 0.5f};
+    Vec3 v{rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f};
+    Vec2 m = image_motion(s->camera->world_to_camera(), k, p, v);
+    json ref = s->camera->describe_point(p, v)["m"];
+    // Same formula in float vs double: relative 1e-4.
+    CHECK(m.x == Approx(ref[0].get<double>()).epsilon(1e-4).margin(1e-4));
+    CHECK(m.y == Approx(ref[1].get<double>()).epsilon(1e-4).margin(1e-4));
+  }
 }

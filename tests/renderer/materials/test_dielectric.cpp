@@ -176,7 +176,7 @@ TEST_CASE("a dispersive prism bends each wavelength by Snell's law with the Sell
     // Float directions through two refractions: a few 1e-6 rad; 2e-5 rad (4 arcsec) bounds it.
     CHECK(err < 2e-5);
   }
-  // The beam's spread between 400 and 700 nm is the predicted one (≈ 1.9° for N-SF11 at 45°).
+  // The beam's spread between 400 and 700 nm is the predicted one (≈ 4.2° for N-SF11 at 45°, 50° incidence).
   double spread = deviation_traced(400) - deviation_traced(700), predicted = deviation_snell(400) - deviation_snell(700);
   INFO("spread " << spread * 180 / kPiD << " deg, predicted " << predicted * 180 / kPiD << ", max error " << max_err << " rad");
   CHECK(spread == Approx(predicted).margin(4e-5));
