@@ -56,3 +56,24 @@ TEST_CASE("a thin sheet in a uniform environment shows (1 - alpha) L + alpha R L
   INFO("mean " << pm.mean << " ± " << pm.stderr_);
   CHECK(std::abs(pm.mean - 0.875) <= 4 * pm.stderr_ + 0.003);
 }
+
+TEST_CASE("thin_sheet alpha can be a texture (a checker mask)", "[bsdf][thin_sheet][texture]") {
+  MaterialPtr m = material_from({{"type", "thin_sheet"},
+                                 {"alpha", {{"texture", "checker"}, {"color0", 0.0}, {"color1", 1.0}, {"scale", 2}}}});
+  auto w = wavelengths_at(550);
+  Vec3 wo{0, 0, 1};
+  Pcg32 rng(2);
+  for (int i = 0; i < 200; ++i) {
+    float uc = rng.next_float();
+    // Square (0,0) has alpha 0: always through; square (1,0) alpha 1: never.
+    auto hole = m->sample(TextureContext{{}, {0.2f, 0.2f}}, wo, uc, {0.3f, 0.6f}, w);
+    auto solid = m->sample(TextureContext{{}, {0.7f, 0.2f}}, wo, uc, {0.3f, 0.6f}, w);
+    REQUIRE(hole);
+    REQUIRE(solid);
+    CHECK(hole->delta);
+    CHECK(hole->wi.z == -1);
+    CHECK_FALSE(solid->delta);
+  }
+  CHECK(m->eval(TextureContext{{}, {0.2f, 0.2f}}, wo, {0, 0, 1}, w)[0] == 0);
+  CHECK(m->eval(TextureContext{{}, {0.7f, 0.2f}}, wo, {0, 0, 1}, w)[0] == Approx(0.5 * kInvPi));
+}
