@@ -1,0 +1,79 @@
+// Thin sheet (alpha cut-out): pass-through probability 1 − α straight through as a delta event,
+// the inner lobe scaled by α, and a rendered sheet that lets the environment through.
+#include <catch2/catch.hpp>
+
+#include "tests/renderer/materials/bsdf_util.h"
+
+using namespace sweep;
+using namespace sweep::test;
+
+TEST_CASE("thin_sheet passes 1 - alpha straight through and scales the inner lobe by alpha", "[bsdf][thin_sheet]") {
+  const double alpha = 0.3;
+  MaterialPtr m = material_from({{"type", "thin_sheet"}, {"alpha", alpha},
+                                 {"material", {{"type", "diffuse"}, {"reflectance", 0.8}}}});
+  CHECK_FALSE(m->is_delta());
+  TextureContext tc{};
+  auto w = wavelengths_at(550);
+  Vec3 wo = normalize(Vec3{0.3f, 0.4f, 0.8f});
+  Pcg32 rng(9);
+  const int n = 40000;
+  int passed = 0;
+  for (int i = 0; i < n; ++i) {
+    auto s = m->sample(tc, wo, rng.next_float(), {rng.next_float(), rng.next_float()}, w);
+    REQUIRE(s);
+    if (s->delta) {
+      ++passed;
+      CHECK(s->wi.x == -wo.x);
+      CHECK(s->wi.z == -wo.z);
+      CHECK(s->f[0] * std::abs(s->wi.z) / s->pdf == Approx(1));  // the path continues unchanged
+    } else {
+      CHECK(s->pdf == Approx(m->pdf(tc, wo, s->wi, w)).epsilon(1e-5));
+      CHECK(s->f[0] == Approx(alpha * 0.8 * kInvPi).epsilon(1e-5));
+    }
+  }
+  // Binomial, 4 standard deviations.
+  CHECK(std::abs(double(passed) / n - (1 - alpha)) <= 4 * std::sqrt(alpha * (1 - alpha) / n));
+  auto est = sampled_albedo(*m, wo, 50000);
+  CHECK(est.mean == Approx(1 - alpha + alpha * 0.8).margin(4 * est.stderr_ + 1e-4));
+}
+
+TEST_CASE("a thin sheet in a uniform environment shows (1 - alpha) L + alpha R L", "[furnace][thin_sheet]") {
+  // A quad filling the view; behind it the environment (radiance 1). Pass-through samples must go
+  // on and find the environment: 0.75·1 + 0.25·0.5 = 0.875. A pass-through that ended the path
+  // would give 0.125, one that dropped the light 0.75 ± noise.
+  json scene = {
+      {"film", {{"resolution", {16, 16}}}},
+      {"integrator", {{"type", "path"}, {"max_depth", 4}}},
+      {"camera", {{"type", "pinhole"}, {"fov", 20}, {"look_at", {{"eye", {0, 0, 3}}, {"target", {0, 0, 0}}}}}},
+      {"lights", {{{"type", "environment"}, {"radiance", {1, 1, 1}}}}},
+      {"objects", {{{"name", "sheet"},
+                    {"shape", {{"type", "quad"}, {"corner", {-2, -2, 0}}, {"edge1", {4, 0, 0}}, {"edge2", {0, 4, 0}}}},
+                    {"material", {{"type", "thin_sheet"}, {"alpha", 0.25},
+                                  {"material", {{"type", "diffuse"}, {"reflectance", 0.5}}}}}}}},
+  };
+  Image img = render_scene(*scene_from(scene), 32);
+  PixelMean pm = centre_mean(img, 8);
+  INFO("mean " << pm.mean << " ± " << pm.stderr_);
+  CHECK(std::abs(pm.mean - 0.875) <= 4 * pm.stderr_ + 0.003);
+}
+
+TEST_CASE("thin_sheet alpha can be a texture (a checker mask)", "[bsdf][thin_sheet][texture]") {
+  MaterialPtr m = material_from({{"type", "thin_sheet"},
+                                 {"alpha", {{"texture", "checker"}, {"color0", 0.0}, {"color1", 1.0}, {"scale", 2}}}});
+  auto w = wavelengths_at(550);
+  Vec3 wo{0, 0, 1};
+  Pcg32 rng(2);
+  for (int i = 0; i < 200; ++i) {
+    float uc = rng.next_float();
+    // Square (0,0) has alpha 0: always through; square (1,0) alpha 1: never.
+    auto hole = m->sample(TextureContext{{}, {0.2f, 0.2f}}, wo, uc, {0.3f, 0.6f}, w);
+    auto solid = m->sample(TextureContext{{}, {0.7f, 0.2f}}, wo, uc, {0.3f, 0.6f}, w);
+    REQUIRE(hole);
+    REQUIRE(solid);
+    CHECK(hole->delta);
+    CHECK(hole->wi.z == -1);
+    CHECK_FALSE(solid->delta);
+  }
+  CHECK(m->eval(TextureContext{{}, {0.2f, 0.2f}}, wo, {0, 0, 1}, w)[0] == 0);
+  CHECK(m->eval(TextureContext{{}, {0.7f, 0.2f}}, wo, {0, 0, 1}, w)[0] == Approx(0.5 * kInvPi));
+}
