@@ -14,7 +14,7 @@ json run(const BenchOptions& o) {
   json out;
   double disc_seconds = 0;
   for (std::string bokeh : {"disc", "bowl", "clipped_bowl", "polygon"}) {
-    auto scene = load_scene(std::string(SWEEP_SOURCE_DIR) + "/scenes/cornell.json",
+    auto scene = load_scene(std::string(SWEEP_SOURCE_DIR) + "/scenes/cornell_diffuse.json",
                             {"film.resolution=" + res, "camera.type=focus_sweep", "camera.focus_distance=null", "camera.focus_near=2.6",
                              "camera.focus_far=4.0", "camera.bokeh.type=" + bokeh});
     RenderOptions ro;
@@ -26,7 +26,7 @@ json run(const BenchOptions& o) {
     if (bokeh == "disc") disc_seconds = best;
     out[bokeh] = {{"seconds", best}, {"relative_to_disc", best / disc_seconds}};
   }
-  out["scene"] = "scenes/cornell.json as a focus sweep 4 m -> 2.6 m, " + res + ", " + std::to_string(spp) + " spp, best of 3";
+  out["scene"] = "scenes/cornell_diffuse.json as a focus sweep 4 m -> 2.6 m, " + res + ", " + std::to_string(spp) + " spp, best of 3";
   return out;
 }
 

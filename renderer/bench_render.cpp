@@ -78,7 +78,7 @@ json run(const BenchOptions& o) {
   std::vector<std::string> sets = {"film.resolution=[256,256]", "integrator.max_depth=5"};
   int spp = o.quick ? 2 : 16;
   if (o.quick) sets[0] = "film.resolution=[64,64]";
-  auto scene = load_scene(std::string(SWEEP_SOURCE_DIR) + "/scenes/cornell.json", sets);
+  auto scene = load_scene(std::string(SWEEP_SOURCE_DIR) + "/scenes/cornell_diffuse.json", sets);
   int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
 
   RenderOptions ro;
@@ -97,7 +97,7 @@ json run(const BenchOptions& o) {
   double rss_high = peak_rss_mb();
 
   json j;
-  j["scene"] = "scenes/cornell.json " + std::to_string(scene->film.width) + "x" + std::to_string(scene->film.height) +
+  j["scene"] = "scenes/cornell_diffuse.json " + std::to_string(scene->film.width) + "x" + std::to_string(scene->film.height) +
                ", max depth 5";
   j["spp"] = spp;
   j["threads"] = threads;
