@@ -81,17 +81,28 @@ json run(const BenchOptions& o) {
   auto scene = load_scene(std::string(SWEEP_SOURCE_DIR) + "/scenes/cornell_diffuse.json", sets);
   int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
 
+  // Each timing is the best of three runs: the machines are shared, and the minimum is the least
+  // disturbed estimate of what the code costs.
   RenderOptions ro;
   ro.spp = spp;
   ro.threads = 1;
   render(*scene, ro);  // warm-up: page in code and tables
   double rss_low_before = peak_rss_mb();
-  RenderResult one = render(*scene, ro);
+  auto best_of_3 = [&](RenderOptions opts) {
+    RenderResult best = render(*scene, opts);
+    for (int i = 0; i < 2; ++i) {
+      RenderResult r = render(*scene, opts);
+      if (r.seconds < best.seconds) best = std::move(r);
+    }
+    return best;
+  };
+  RenderResult one = best_of_3(ro);
   double rss_low = peak_rss_mb();
   ro.threads = threads;
-  RenderResult all = render(*scene, ro);
+  RenderResult all = best_of_3(ro);
   uint64_t pt_rays = all.stats.rays + all.stats.shadow_rays;
   double bare = bare_embree_seconds(*scene, pt_rays, threads);
+  for (int i = 0; i < 2; ++i) bare = std::min(bare, bare_embree_seconds(*scene, pt_rays, threads));
   ro.spp = spp * 8;
   RenderResult many = render(*scene, ro);
   double rss_high = peak_rss_mb();

@@ -18,20 +18,33 @@ static uint32_t reverse_bits(uint32_t v) {
   v = ((v >> 1) & 0x55555555u) | ((v & 0x55555555u) << 1);
   v = ((v >> 2) & 0x33333333u) | ((v & 0x33333333u) << 2);
   v = ((v >> 4) & 0x0F0F0F0Fu) | ((v & 0x0F0F0F0Fu) << 4);
-  v = ((v >> 8) & 0x00FF00FFu) | ((v & 0x00FF00FFu) << 8);
-  return (v >> 16) | (v << 16);
+  return __builtin_bswap32(v);  // the byte and half-word swaps in one instruction
 }
 
-uint32_t owen_scramble(uint32_t v, uint32_t seed) {
-  // A Laine-Karras style hash applied to the reversed bits: each bit is flipped by a function of
-  // the bits above it only, which is exactly a nested uniform scramble.
-  v = reverse_bits(v);
+// A Laine-Karras style hash of bit-reversed values: each bit is changed by a function of the bits
+// below it only, which on the reversed value is a nested uniform (Owen) scramble.
+static uint32_t laine_karras(uint32_t v, uint32_t seed) {
   v ^= v * 0x3d20adeau;
   v += seed;
   v *= (seed >> 16) | 1u;
   v ^= v * 0x05526c56u;
   v ^= v * 0x53a22864u;
-  return reverse_bits(v);
+  return v;
+}
+
+uint32_t owen_scramble(uint32_t v, uint32_t seed) { return reverse_bits(laine_karras(reverse_bits(v), seed)); }
+
+// Owen-scrambled first Sobol' dimension: the van der Corput point is the reversed index, and the
+// scramble's own reversal cancels it.
+static uint32_t scrambled_dim0(uint32_t index, uint32_t seed) { return reverse_bits(laine_karras(index, seed)); }
+
+// Owen-scrambled second dimension, built directly in reversed bit order (the reversed direction
+// numbers obey v' ← v' ^ (v' << 1) from v' = 1), so only the final reversal remains.
+static uint32_t scrambled_dim1(uint32_t index, uint32_t seed) {
+  uint32_t r = 0;
+  for (uint32_t v = 1; index; index >>= 1, v ^= v << 1)
+    if (index & 1) r ^= v;
+  return reverse_bits(laine_karras(r, seed));
 }
 
 uint32_t permutation_element(uint32_t i, uint32_t l, uint32_t p) {
@@ -76,19 +89,30 @@ uint32_t sobol_dim1(uint32_t index) {
 
 static float to_unit_float(uint32_t v) { return std::min(float(v) * 0x1p-32f, kOneMinusEpsilon); }
 
+// A random permutation of the sample index within the pixel's spp. For power-of-two counts a
+// nested uniform scramble of the index's log2(spp) bits is one (and several times cheaper than
+// Kensler's cycle-walking, which the other counts use).
+uint32_t Sampler::shuffle(uint32_t seed) const {
+  uint32_t i = index_ % spp_;
+  if (log2_spp_ < 0) return permutation_element(i, spp_, seed);
+  if (log2_spp_ == 0) return 0;
+  return owen_scramble(i << (32 - log2_spp_), seed) >> (32 - log2_spp_);
+}
+
 float Sampler::get_1d() {
-  uint64_t h = hash_combine(pixel_hash_, dim_++);
-  uint32_t idx = permutation_element(index_ % spp_, spp_, uint32_t(h));
-  return to_unit_float(owen_scramble(sobol_dim0(idx), uint32_t(h >> 32)));
+  // One mix per dimension: pixel_hash_ is already a full hash of (pixel, seed).
+  uint64_t h = mix_bits(pixel_hash_ ^ (uint64_t(++dim_) * 0x9e3779b97f4a7c15ULL));
+  uint32_t idx = shuffle(uint32_t(h));
+  return to_unit_float(scrambled_dim0(idx, uint32_t(h >> 32)));
 }
 
 Vec2 Sampler::get_2d() {
-  uint64_t h = hash_combine(pixel_hash_, dim_);
   dim_ += 2;
-  uint32_t idx = permutation_element(index_ % spp_, spp_, uint32_t(h));
+  uint64_t h = mix_bits(pixel_hash_ ^ (uint64_t(dim_) * 0x9e3779b97f4a7c15ULL));
+  uint32_t idx = shuffle(uint32_t(h));
   uint64_t h2 = mix_bits(h);
-  return {to_unit_float(owen_scramble(sobol_dim0(idx), uint32_t(h >> 32))),
-          to_unit_float(owen_scramble(sobol_dim1(idx), uint32_t(h2)))};
+  return {to_unit_float(scrambled_dim0(idx, uint32_t(h >> 32))),
+          to_unit_float(scrambled_dim1(idx, uint32_t(h2)))};
 }
 
 }  // namespace sweep

@@ -92,6 +92,11 @@ float Distribution1D::sample_continuous(float u, float* pdf, int* offset) const 
 
 int Distribution1D::sample_discrete(float u, float* pmf_out, float* u_remapped) const {
   size_t n = func_.size();
+  if (n == 1) {  // one light, one triangle: the common case on the hot path
+    if (pmf_out) *pmf_out = 1;
+    if (u_remapped) *u_remapped = u;
+    return 0;
+  }
   size_t o = std::upper_bound(cdf_.begin(), cdf_.end(), double(u)) - cdf_.begin();
   o = std::clamp<size_t>(o, 1, n) - 1;
   if (pmf_out) *pmf_out = integral_ > 0 ? float(func_[o] / (integral_ * double(n))) : 1.f / float(n);

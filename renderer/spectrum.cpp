@@ -110,8 +110,8 @@ float cie_d65(float l) { return table_lookup(kCieD65, l); }
 
 double blackbody(double lambda_nm, double T) {
   const double c = 299792458.0, h = 6.62606957e-34, kb = 1.3806488e-23;
-  double l = lambda_nm * 1e-9;
-  return (2 * h * c * c) / (std::pow(l, 5) * (std::exp((h * c) / (l * kb * T)) - 1));
+  double l = lambda_nm * 1e-9, l2 = l * l;
+  return (2 * h * c * c) / (l2 * l2 * l * (std::exp((h * c) / (l * kb * T)) - 1));
 }
 
 double spectrum_to_y(const Spectrum& s) {
