@@ -89,14 +89,15 @@ uint32_t sobol_dim1(uint32_t index) {
 
 static float to_unit_float(uint32_t v) { return std::min(float(v) * 0x1p-32f, kOneMinusEpsilon); }
 
-// A random permutation of the sample index within the pixel's spp. For power-of-two counts a
-// nested uniform scramble of the index's log2(spp) bits is one (and several times cheaper than
-// Kensler's cycle-walking, which the other counts use).
+// A random permutation of the sample index within the pixel's spp. For power-of-two counts the
+// Laine-Karras hash itself is one: each of its steps (xor with an even multiple, add, multiply by
+// an odd number) is a bijection modulo 2^k, since it only carries from low bits to high ones; the
+// low log2(spp) bits therefore permute [0, spp). Several times cheaper than Kensler's
+// cycle-walking, which the other counts use.
 uint32_t Sampler::shuffle(uint32_t seed) const {
   uint32_t i = index_ % spp_;
   if (log2_spp_ < 0) return permutation_element(i, spp_, seed);
-  if (log2_spp_ == 0) return 0;
-  return owen_scramble(i << (32 - log2_spp_), seed) >> (32 - log2_spp_);
+  return laine_karras(i, seed) & (spp_ - 1);
 }
 
 float Sampler::get_1d() {

@@ -132,3 +132,15 @@ TEST_CASE("output colour spaces map the D65 white to (1, 1, 1)", "[color]") {
   CHECK(red.y == Approx(0.0702).margin(2e-3));
   CHECK(red.z == Approx(0.0206).margin(2e-3));
 }
+
+TEST_CASE("blackbody emitters are normalised to their luminance and follow Planck's law", "[color]") {
+  for (float K : {2700.f, 5000.f, 6500.f}) {
+    auto b = make_blackbody(K, 3.f);
+    CHECK(spectrum_to_y(*b) == Approx(3.0).epsilon(1e-4));
+    // The tabulated curve against Planck's law at wavelengths between table nodes (ratio to 500 nm).
+    for (double l : {402.5, 555.3, 701.7}) {
+      double expected = blackbody(l, K) / blackbody(500.0, K);
+      CHECK(b->value(float(l)) / b->value(500.f) == Approx(expected).epsilon(1e-4));
+    }
+  }
+}
