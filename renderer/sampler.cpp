@@ -89,16 +89,12 @@ uint32_t sobol_dim1(uint32_t index) {
 
 static float to_unit_float(uint32_t v) { return std::min(float(v) * 0x1p-32f, kOneMinusEpsilon); }
 
-// A random permutation of the sample index within the pixel's spp. For power-of-two counts the
-// Laine-Karras hash itself is one: each of its steps (xor with an even multiple, add, multiply by
-// an odd number) is a bijection modulo 2^k, since it only carries from low bits to high ones; the
-// low log2(spp) bits therefore permute [0, spp). Several times cheaper than Kensler's
-// cycle-walking, which the other counts use.
-uint32_t Sampler::shuffle(uint32_t seed) const {
-  uint32_t i = index_ % spp_;
-  if (log2_spp_ < 0) return permutation_element(i, spp_, seed);
-  return laine_karras(i, seed) & (spp_ - 1);
-}
+// A pseudo-random permutation of the sample index within the pixel's spp, different per dimension
+// (Kensler's cycle-walking hash). It must be unrelated to the scrambles: a permutation from the
+// nested-scramble family (e.g. Owen scrambling of the index bits) makes every dimension a scramble
+// of the same van der Corput point, and then dimensions share their leading bits, which a test
+// below catches and which visibly biased the rendered PSFs.
+uint32_t Sampler::shuffle(uint32_t seed) const { return permutation_element(index_ % spp_, spp_, seed); }
 
 float Sampler::get_1d() {
   // One mix per dimension: pixel_hash_ is already a full hash of (pixel, seed).

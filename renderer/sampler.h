@@ -23,9 +23,7 @@ uint32_t sobol_dim1(uint32_t index);
 
 class Sampler {
  public:
-  Sampler(int spp, uint64_t seed) : spp_(uint32_t(spp)), seed_(seed) {
-    if ((spp_ & (spp_ - 1)) == 0) log2_spp_ = __builtin_ctz(spp_);
-  }
+  Sampler(int spp, uint64_t seed) : spp_(uint32_t(spp)), seed_(seed) {}
   void start_pixel_sample(int px, int py, int sample_index) {
     pixel_hash_ = hash_combine(hash_combine(uint64_t(uint32_t(px)), uint64_t(uint32_t(py))), seed_);
     index_ = uint32_t(sample_index);
@@ -39,7 +37,6 @@ class Sampler {
  private:
   uint32_t shuffle(uint32_t seed) const;
   uint32_t spp_;
-  int log2_spp_ = -1;  // log2(spp) for power-of-two counts, else -1
   uint64_t seed_;
   uint64_t pixel_hash_ = 0;
   uint32_t index_ = 0, dim_ = 0;

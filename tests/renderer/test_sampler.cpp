@@ -105,3 +105,27 @@ TEST_CASE("the sampler's fast scrambled dimensions equal Owen scrambling of the 
     CHECK(std::all_of(c2.begin(), c2.end(), [](int c) { return c == 1; }));
   }
 }
+
+TEST_CASE("different dimensions of a pixel's samples are independent", "[sampler]") {
+  // Padding draws every dimension pair from the same (0,2)-sequence, so independence between pairs
+  // rests on the per-dimension index permutations. A chi-square test of the joint histogram of two
+  // dimensions over one pixel's 1024 samples (8 × 8 bins, expected 16 each) must look uniform; a
+  // structured permutation (e.g. Owen scrambling of the index) makes dimensions share leading
+  // bits and fails this with chi2 in the thousands.
+  for (int pair : {1, 2, 5}) {
+    Sampler s(1024, 99);
+    std::vector<int> bins(64, 0);
+    for (int i = 0; i < 1024; ++i) {
+      s.start_pixel_sample(7, 3, i);
+      float a = s.get_1d();
+      for (int d = 0; d < pair; ++d) s.get_2d();
+      float b = s.get_1d();
+      bins[std::min(7, int(a * 8)) * 8 + std::min(7, int(b * 8))]++;
+    }
+    double chi2 = 0;
+    for (int c : bins) chi2 += sqr(c - 16.0) / 16.0;
+    // 63 degrees of freedom: P(chi2 > 110) ≈ 1.5e-4.
+    INFO("dimension gap " << pair << ": chi2 " << chi2);
+    CHECK(chi2 < 110);
+  }
+}
