@@ -32,12 +32,12 @@ class PathIntegrator final : public Integrator {
       const bool found = scene.accel.intersect(ray, hit);
       if (depth == 0 && !aovs_.empty()) aovs_.write(scene, ray, found ? &hit : nullptr, w, aov);
       if (!found) {
-        for (const Light* env : scene.environment_lights) {
+        for (int li : scene.environment_lights) {
+          const Light* env = scene.lights[li].get();
           SampledSpectrum Le = env->environment(ray.d, w);
           if (specular) {
             L += beta * Le;
           } else {
-            int li = light_index(scene, env);
             float lp = scene.light_pmf(li) * env->pdf_environment(ray.d);
             L += beta * Le * power_heuristic(prev_pdf, lp);
           }
@@ -129,11 +129,6 @@ class PathIntegrator final : public Integrator {
   }
 
  private:
-  static int light_index(const Scene& scene, const Light* l) {
-    for (size_t i = 0; i < scene.lights.size(); ++i)
-      if (scene.lights[i].get() == l) return int(i);
-    return 0;
-  }
   int max_depth_, rr_depth_;
   AovWriter aovs_;
 };

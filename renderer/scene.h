@@ -36,7 +36,7 @@ struct Scene {
   std::vector<SceneObject> objects;
   std::vector<std::unique_ptr<Light>> lights;
   Distribution1D light_choice;  // proportional to light power
-  std::vector<const Light*> environment_lights;
+  std::vector<int> environment_lights;  // indices into lights
   std::unique_ptr<Camera> camera;
   std::unique_ptr<Integrator> integrator;
   EmbreeScene accel;

@@ -257,7 +257,7 @@ std::unique_ptr<Scene> load_scene_json(json j, const std::string& file) {
   if (root.has("lights")) {
     for (auto& lp : root.children("lights")) {
       scene->lights.push_back(make_environment_light(lp, radius));
-      scene->environment_lights.push_back(scene->lights.back().get());
+      scene->environment_lights.push_back(int(scene->lights.size()) - 1);
     }
   }
   std::vector<float> powers;

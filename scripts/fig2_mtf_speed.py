@@ -6,7 +6,6 @@ Plots the T → ∞ closed forms and the continuous finite-exposure OTF (`sweep 
 all as |OTF|²·w²|f|²/A² (the disc's peak is 1, the bowl's plateau π²/16). Writes
 fig2_mtf_speed.png and .csv into $OUT (default out/figures/).
 """
-import csv
 import json
 import os
 
@@ -15,7 +14,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from sweep_common import out_dir, run_sweep
+from sweep_common import out_dir, run_sweep, save_figure
 
 A, W, F = 100.0, 1.0, 0.1
 
@@ -42,12 +41,7 @@ def main():
     ax.set_ylabel("|OTF|² · w²|f|² / A²")
     ax.set_title("Fig. 2: squared MTF against speed (A = 100, w = 1, |f| = 0.1, s = 0)")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "fig2_mtf_speed.png"), dpi=110)
-    with open(os.path.join(out, "fig2_mtf_speed.csv"), "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["bokeh", "T", "m_par", "mtf2_scaled", "closed_form_scaled"])
-        w.writerows(rows)
+    save_figure(fig, out, "fig2_mtf_speed", ["bokeh", "T", "m_par", "mtf2_scaled", "closed_form_scaled"], rows)
 
 
 if __name__ == "__main__":

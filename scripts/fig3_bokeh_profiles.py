@@ -6,7 +6,6 @@ a single bokeh of diameter A = 200 px, area-integrated per pixel), scaled to tra
 bokeh's area and efficiency from the EXR header's parameters: τ(r) = value · π(A/2)² · η. The
 paper's formulas are drawn for reference. Writes fig3_bokeh_profiles.png and .csv into $OUT.
 """
-import csv
 import math
 import os
 
@@ -16,7 +15,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from sweep_common import out_dir, read_exr_y, run_sweep
+from sweep_common import out_dir, read_exr_y, run_sweep, save_figure
 
 A, SIZE = 200.0, 221
 EFFICIENCY = {"disc": 1.0, "bowl": 1.0, "clipped_bowl": 0.4375}
@@ -53,12 +52,7 @@ def main():
     ax.set_ylabel("transmittance τ (open disc = 1)")
     ax.set_title("Fig. 3: bokeh profiles (dotted: Eq. 11 / 14; the bowl's rim is singular)")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "fig3_bokeh_profiles.png"), dpi=110)
-    with open(os.path.join(out, "fig3_bokeh_profiles.csv"), "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["bokeh", "r_over_R", "tau_measured", "tau_formula"])
-        w.writerows(rows)
+    save_figure(fig, out, "fig3_bokeh_profiles", ["bokeh", "r_over_R", "tau_measured", "tau_formula"], rows)
 
 
 if __name__ == "__main__":

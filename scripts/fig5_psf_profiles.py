@@ -5,7 +5,6 @@ bowl and the clipped bowl (α = ½). With the disc the vertical profile is wider
 along the motion); with the bowls the two nearly coincide. Log intensity, as the paper.
 Writes fig5_psf_profiles.png and .csv into $OUT.
 """
-import csv
 import os
 
 import matplotlib
@@ -14,7 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from sweep_common import out_dir, read_exr_y, run_sweep
+from sweep_common import out_dir, read_exr_y, run_sweep, save_figure
 
 SIZE = 257
 M = "0,30"
@@ -41,12 +40,7 @@ def main():
         os.remove(exr)
     axes[0].set_ylabel("PSF (unit sum)")
     fig.suptitle("Fig. 5: PSF profiles of a vertically moving point (m = (0, 30) px/s, s = 0, A = 100, T = 1)")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "fig5_psf_profiles.png"), dpi=110)
-    with open(os.path.join(out, "fig5_psf_profiles.csv"), "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["bokeh", "offset_px", "vertical", "horizontal"])
-        w.writerows(rows)
+    save_figure(fig, out, "fig5_psf_profiles", ["bokeh", "offset_px", "vertical", "horizontal"], rows)
 
 
 if __name__ == "__main__":

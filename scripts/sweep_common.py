@@ -71,3 +71,15 @@ def out_dir(default=os.path.join("out", "figures")):  # out/ is git-ignored
     d = os.environ.get("OUT", os.path.join(ROOT, default))
     os.makedirs(d, exist_ok=True)
     return d
+
+
+def save_figure(fig, out, name, header, rows):
+    """Writes OUT/NAME.png and OUT/NAME.csv (the plotted numbers, with `header`)."""
+    import csv
+
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, name + ".png"), dpi=110)
+    with open(os.path.join(out, name + ".csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        w.writerows(rows)
