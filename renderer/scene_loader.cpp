@@ -70,42 +70,35 @@ void apply_override(json& scene, const std::string& assignment, const std::strin
   }
   if (!cur.empty()) keys.push_back(cur);
   if (keys.empty()) throw InputError(where + "--set " + assignment + ": empty path");
+  // One walk for both uses: an assignment creates missing intermediate objects, a removal
+  // ("PATH=null", e.g. a key the new camera type does not take) needs the whole path to exist.
+  const bool remove = value == "null";
+  const std::string fail = where + "--set " + assignment + ": ";
   json* node = &scene;
   std::string walked;
-  if (value == "null") {
-    // "PATH=null" removes the value (e.g. a key the new camera type does not take).
-    for (size_t i = 0; i + 1 < keys.size(); ++i) {
-      if (node->is_array()) {
-        size_t idx = std::strtoul(keys[i].c_str(), nullptr, 10);
-        if (idx >= node->size()) throw InputError(where + "--set " + assignment + ": no such array element");
-        node = &(*node)[idx];
-      } else if (node->is_object() && node->contains(keys[i])) {
-        node = &(*node)[keys[i]];
-      } else {
-        throw InputError(where + "--set " + assignment + ": " + keys[i] + ": no such value to remove");
-      }
-    }
-    if (!node->is_object() || !node->contains(keys.back()))
-      throw InputError(where + "--set " + assignment + ": no such value to remove");
-    node->erase(keys.back());
-    return;
-  }
-  for (size_t i = 0; i < keys.size(); ++i) {
+  for (size_t i = 0; i + 1 < keys.size() + (remove ? 0 : 1); ++i) {
     const std::string& k = keys[i];
     bool last = i + 1 == keys.size();
     walked += (walked.empty() ? "" : ".") + k;
     if (node->is_array()) {
       char* end = nullptr;
       long idx = std::strtol(k.c_str(), &end, 10);
-      if (*end || idx < 0 || size_t(idx) >= node->size())
-        throw InputError(where + "--set " + assignment + ": " + walked + ": no such array element");
+      if (*end || idx < 0 || size_t(idx) >= node->size()) throw InputError(fail + walked + ": no such array element");
       node = &(*node)[size_t(idx)];
     } else if (node->is_object()) {
-      if (!node->contains(k) && !last) (*node)[k] = json::object();  // create intermediate objects
+      if (!node->contains(k)) {
+        if (remove) throw InputError(fail + walked + ": no such value to remove");
+        if (!last) (*node)[k] = json::object();
+      }
       node = &(*node)[k];
     } else {
-      throw InputError(where + "--set " + assignment + ": " + walked + ": parent is not an object or array");
+      throw InputError(fail + walked + ": parent is not an object or array");
     }
+  }
+  if (remove) {
+    if (!node->is_object() || !node->contains(keys.back())) throw InputError(fail + "no such value to remove");
+    node->erase(keys.back());
+    return;
   }
   json v;
   try {
