@@ -69,9 +69,12 @@ class PathIntegrator final : public Integrator {
 
       // Next-event estimation.
       if (!mat.is_delta() && !scene.lights.empty()) {
+        // The light is chosen by ul.x, which is then remapped to a fresh uniform for the light's
+        // own sample: one sampler dimension fewer per vertex (with a single light the remap is the
+        // identity).
         float pmf;
-        int li = scene.light_choice.sample_discrete(sampler.get_1d(), &pmf);
         Vec2 ul = sampler.get_2d();
+        int li = scene.light_choice.sample_discrete(ul.x, &pmf, &ul.x);
         const Light& light = *scene.lights[li];
         if (auto ls = light.sample(hit.p, time, ul, w)) {
           Vec3 wi = frame.to_local(ls->wi);
@@ -91,7 +94,6 @@ class PathIntegrator final : public Integrator {
           }
         }
       } else {
-        sampler.get_1d();
         sampler.get_2d();  // keep the dimension layout the same on every vertex
       }
 

@@ -8,6 +8,24 @@
 namespace sweep {
 namespace {
 
+// A two-triangle mesh that is a parallelogram (the layout make_quad builds): sampled as one
+// uniform (u, v) patch, which skips the triangle choice and the triangle warp on every light sample.
+struct Parallelogram {
+  Vec3 corner, e1, e2, n;
+  float area;
+};
+
+std::optional<Parallelogram> as_parallelogram(const Shape& s) {
+  auto* m = dynamic_cast<const TriangleMesh*>(&s);
+  if (!m || m->positions.size() != 4 || m->indices != std::vector<uint32_t>{0, 1, 2, 0, 2, 3}) return std::nullopt;
+  const auto& p = m->positions;
+  Vec3 e1 = p[1] - p[0], e2 = p[3] - p[0], c = cross(e1, e2);
+  float area = length(c);
+  Vec3 gap = p[2] - (p[0] + e1 + e2);
+  if (area == 0 || dot(gap, gap) > 1e-12f * (dot(e1, e1) + dot(e2, e2))) return std::nullopt;
+  return Parallelogram{p[0], e1, e2, c / area, area};  // cross(e1, e2): both triangles' orientation
+}
+
 // An emissive object. Spheres are sampled by the cone of directions they subtend (far less noise
 // for small emitters such as the point-source scenes); other shapes by area, a primitive chosen in
 // proportion to its object-space area. Moving emitters are sampled where they are at the ray time.
@@ -18,6 +36,7 @@ class AreaLight final : public Light {
     for (size_t i = 0; i < areas.size(); ++i) areas[i] = o.shape->primitive_area(int(i));
     prims_ = Distribution1D(areas);
     sphere_ = dynamic_cast<const Sphere*>(o.shape.get());
+    quad_ = as_parallelogram(*o.shape);
   }
 
   std::optional<LightSample> sample(Vec3 ref, float time, Vec2 u, const SampledWavelengths& w) const override {
@@ -38,9 +57,16 @@ class AreaLight final : public Light {
         return s;
       }
     }
-    float pmf, ur;
-    int prim = prims_.sample_discrete(u.x, &pmf, &ur);
-    ShapeSample ss = o_.shape->sample_primitive(prim, {ur, u.y});
+    // pmf × pdf_area is 1/area either way, as pdf_hit() has it.
+    float pmf = 1;
+    ShapeSample ss;
+    if (quad_) {
+      ss = {quad_->corner + quad_->e1 * u.x + quad_->e2 * u.y, quad_->n, 1 / quad_->area};
+    } else {
+      float ur;
+      int prim = prims_.sample_discrete(u.x, &pmf, &ur);
+      ss = o_.shape->sample_primitive(prim, {ur, u.y});
+    }
     Vec3 p = ss.p, n = ss.n;
     float area_scale = 1;
     if (o_.instanced) {
@@ -105,6 +131,7 @@ class AreaLight final : public Light {
   const SceneObject& o_;
   Distribution1D prims_;
   const Sphere* sphere_ = nullptr;
+  std::optional<Parallelogram> quad_;
 };
 
 // Uniform radiance from every direction; sampled uniformly over the sphere.

@@ -12,7 +12,9 @@ struct SigmoidPolynomial {
   float operator()(float lambda) const {
     float t = (lambda - 360.f) * (1.f / 470.f);
     float x = (c0 * t + c1) * t + c2;
-    if (std::isinf(x)) return x > 0 ? 1.f : 0.f;
+    // Clamped rather than tested for ±inf (the limits 0 and 1): branch-free, so four wavelengths
+    // vectorise, and x² cannot overflow.
+    x = std::clamp(x, -1e18f, 1e18f);
     return 0.5f + x / (2 * std::sqrt(1 + x * x));
   }
   float max_value() const;

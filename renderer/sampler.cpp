@@ -47,35 +47,48 @@ static uint32_t scrambled_dim1(uint32_t index, uint32_t seed) {
   return reverse_bits(laine_karras(r, seed));
 }
 
-uint32_t permutation_element(uint32_t i, uint32_t l, uint32_t p) {
+// One round of Kensler's hash on the bits under `w` (a mask 2^k − 1 ≥ l − 1): a bijection of [0, 2^k).
+static inline uint32_t kensler_round(uint32_t i, uint32_t w, uint32_t p) {
+  i ^= p;
+  i *= 0xe170893du;
+  i ^= p >> 16;
+  i ^= (i & w) >> 4;
+  i ^= p >> 8;
+  i *= 0x0929eb3fu;
+  i ^= p >> 23;
+  i ^= (i & w) >> 1;
+  i *= 1u | p >> 27;
+  i *= 0x6935fa69u;
+  i ^= (i & w) >> 11;
+  i *= 0x74dcb303u;
+  i ^= (i & w) >> 2;
+  i *= 0x9e501cc3u;
+  i ^= (i & w) >> 2;
+  i *= 0xc860a3dfu;
+  i &= w;
+  i ^= i >> 5;
+  return i;
+}
+
+static inline uint32_t mask_above(uint32_t l) {
   uint32_t w = l - 1;
   w |= w >> 1;
   w |= w >> 2;
   w |= w >> 4;
   w |= w >> 8;
   w |= w >> 16;
-  do {
-    i ^= p;
-    i *= 0xe170893du;
-    i ^= p >> 16;
-    i ^= (i & w) >> 4;
-    i ^= p >> 8;
-    i *= 0x0929eb3fu;
-    i ^= p >> 23;
-    i ^= (i & w) >> 1;
-    i *= 1u | p >> 27;
-    i *= 0x6935fa69u;
-    i ^= (i & w) >> 11;
-    i *= 0x74dcb303u;
-    i ^= (i & w) >> 2;
-    i *= 0x9e501cc3u;
-    i ^= (i & w) >> 2;
-    i *= 0xc860a3dfu;
-    i &= w;
-    i ^= i >> 5;
-  } while (i >= l);
+  return w;
+}
+
+uint32_t permutation_element(uint32_t i, uint32_t l, uint32_t p) {
+  const uint32_t w = mask_above(l);
+  do i = kensler_round(i, w, p);
+  while (i >= l);  // cycle-walk back into [0, l)
   return (i + p) % l;
 }
+
+// The same permutation for l = w + 1 a power of two: no cycle walk and no division.
+static inline uint32_t permutation_element_pow2(uint32_t i, uint32_t w, uint32_t p) { return (kensler_round(i, w, p) + p) & w; }
 
 uint32_t sobol_dim0(uint32_t index) { return reverse_bits(index); }
 
@@ -94,7 +107,9 @@ static float to_unit_float(uint32_t v) { return std::min(float(v) * 0x1p-32f, kO
 // nested-scramble family (e.g. Owen scrambling of the index bits) makes every dimension a scramble
 // of the same van der Corput point, and then dimensions share their leading bits, which a test
 // below catches and which visibly biased the rendered PSFs.
-uint32_t Sampler::shuffle(uint32_t seed) const { return permutation_element(index_ % spp_, spp_, seed); }
+uint32_t Sampler::shuffle(uint32_t seed) const {
+  return pow2_ ? permutation_element_pow2(index_, spp_ - 1, seed) : permutation_element(index_, spp_, seed);
+}
 
 float Sampler::get_1d() {
   // One mix per dimension: pixel_hash_ is already a full hash of (pixel, seed).

@@ -23,10 +23,10 @@ uint32_t sobol_dim1(uint32_t index);
 
 class Sampler {
  public:
-  Sampler(int spp, uint64_t seed) : spp_(uint32_t(spp)), seed_(seed) {}
+  Sampler(int spp, uint64_t seed) : spp_(uint32_t(spp)), pow2_((spp_ & (spp_ - 1)) == 0), seed_(seed) {}
   void start_pixel_sample(int px, int py, int sample_index) {
     pixel_hash_ = hash_combine(hash_combine(uint64_t(uint32_t(px)), uint64_t(uint32_t(py))), seed_);
-    index_ = uint32_t(sample_index);
+    index_ = uint32_t(sample_index) % spp_;  // once here, not in every dimension's shuffle
     dim_ = 0;
   }
   float get_1d();
@@ -37,6 +37,7 @@ class Sampler {
  private:
   uint32_t shuffle(uint32_t seed) const;
   uint32_t spp_;
+  bool pow2_;  // spp a power of two: the index permutation needs no cycle walk
   uint64_t seed_;
   uint64_t pixel_hash_ = 0;
   uint32_t index_ = 0, dim_ = 0;

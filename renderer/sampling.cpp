@@ -77,6 +77,15 @@ Distribution1D::Distribution1D(std::span<const float> f) : func_(f.size()), cdf_
   } else {
     for (size_t i = 1; i <= n; ++i) cdf_[i] /= integral_;
   }
+  // Tabulated so that a discrete sample on the hot path (light and triangle choice) divides
+  // nothing.
+  pmf_.resize(n);
+  inv_width_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    pmf_[i] = integral_ > 0 ? float(func_[i] / (integral_ * double(n))) : 1.f / float(n);
+    double w = cdf_[i + 1] - cdf_[i];
+    inv_width_[i] = w > 0 ? 1 / w : 0;
+  }
 }
 
 float Distribution1D::sample_continuous(float u, float* pdf, int* offset) const {
@@ -99,11 +108,8 @@ int Distribution1D::sample_discrete(float u, float* pmf_out, float* u_remapped) 
   }
   size_t o = std::upper_bound(cdf_.begin(), cdf_.end(), double(u)) - cdf_.begin();
   o = std::clamp<size_t>(o, 1, n) - 1;
-  if (pmf_out) *pmf_out = integral_ > 0 ? float(func_[o] / (integral_ * double(n))) : 1.f / float(n);
-  if (u_remapped) {
-    double w = cdf_[o + 1] - cdf_[o];
-    *u_remapped = w > 0 ? std::min(float((u - cdf_[o]) / w), kOneMinusEpsilon) : 0.f;
-  }
+  if (pmf_out) *pmf_out = pmf_[o];
+  if (u_remapped) *u_remapped = std::min(float((u - cdf_[o]) * inv_width_[o]), kOneMinusEpsilon);
   return int(o);
 }
 

@@ -39,11 +39,12 @@ class Distribution1D {
   // Continuous sample in [0,1); pdf is the density there; offset the bin index.
   float sample_continuous(float u, float* pdf, int* offset = nullptr) const;
   int sample_discrete(float u, float* pmf = nullptr, float* u_remapped = nullptr) const;
-  float pmf(int i) const { return integral_ > 0 ? float(func_[i] / (integral_ * func_.size())) : 0.f; }
+  float pmf(int i) const { return integral_ > 0 ? pmf_[i] : 0.f; }
   float pdf(float x) const;
 
  private:
-  std::vector<double> func_, cdf_;
+  std::vector<double> func_, cdf_, inv_width_;
+  std::vector<float> pmf_;
   double integral_ = 0;
 };
 

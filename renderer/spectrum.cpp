@@ -17,7 +17,7 @@ float table_lookup(const float* t, float lambda) {
   return (1 - a) * t[i] + a * t[i + 1];
 }
 
-class ConstantSpectrum final : public Spectrum {
+class ConstantSpectrum final : public SpectrumAt<ConstantSpectrum> {
  public:
   explicit ConstantSpectrum(float c) : c_(c) {}
   float value(float) const override { return c_; }
@@ -26,7 +26,7 @@ class ConstantSpectrum final : public Spectrum {
   float c_;
 };
 
-class SigmoidSpectrum final : public Spectrum {
+class SigmoidSpectrum final : public SpectrumAt<SigmoidSpectrum> {
  public:
   SigmoidSpectrum(SigmoidPolynomial p, float scale) : p_(p), scale_(scale) {}
   float value(float l) const override { return scale_ * p_(l); }
@@ -40,12 +40,13 @@ class ProductSpectrum final : public Spectrum {
  public:
   ProductSpectrum(SpectrumPtr a, SpectrumPtr b) : a_(std::move(a)), b_(std::move(b)) {}
   float value(float l) const override { return a_->value(l) * b_->value(l); }
+  SampledSpectrum sample(const SampledWavelengths& w) const override { return a_->sample(w) * b_->sample(w); }
   float max_value() const override { return a_->max_value() * b_->max_value(); }
  private:
   SpectrumPtr a_, b_;
 };
 
-class TabulatedSpectrum final : public Spectrum {
+class TabulatedSpectrum final : public SpectrumAt<TabulatedSpectrum> {
  public:
   TabulatedSpectrum(const float* t, float scale) : t_(t), scale_(scale) {
     max_ = scale * *std::max_element(t, t + 95);
@@ -59,7 +60,7 @@ class TabulatedSpectrum final : public Spectrum {
 
 // Planck's law tabulated at 1 nm over 360-830 nm (emitters are evaluated at every path vertex;
 // linear interpolation of the smooth curve errs by < 1e-5 relative, an exp() per lookup costs more).
-class BlackbodySpectrum final : public Spectrum {
+class BlackbodySpectrum final : public SpectrumAt<BlackbodySpectrum> {
  public:
   BlackbodySpectrum(float kelvin, float scale) {
     double y = 0;
@@ -83,7 +84,7 @@ class BlackbodySpectrum final : public Spectrum {
   float max_;
 };
 
-class PiecewiseLinearSpectrum final : public Spectrum {
+class PiecewiseLinearSpectrum final : public SpectrumAt<PiecewiseLinearSpectrum> {
  public:
   PiecewiseLinearSpectrum(std::vector<float> nm, std::vector<float> v) : nm_(std::move(nm)), v_(std::move(v)) {
     max_ = *std::max_element(v_.begin(), v_.end());

@@ -98,9 +98,24 @@ class Spectrum {
   virtual ~Spectrum() = default;
   virtual float value(float lambda) const = 0;
   virtual float max_value() const = 0;
-  SampledSpectrum sample(const SampledWavelengths& w) const {
+  // The values at the sampled wavelengths. Virtual so that a spectrum evaluates all four in one
+  // call (SpectrumAt below) rather than through four virtual value() calls on the hot path.
+  virtual SampledSpectrum sample(const SampledWavelengths& w) const {
     SampledSpectrum s;
     for (int i = 0; i < kNumWavelengths; ++i) s[i] = value(w.lambda[i]);
+    return s;
+  }
+};
+
+// Base for a final spectrum class: sample() calls the class's own value(), which the compiler
+// then inlines (and vectorises where it can) over the four wavelengths.
+template <class Derived>
+class SpectrumAt : public Spectrum {
+ public:
+  SampledSpectrum sample(const SampledWavelengths& w) const final {
+    const Derived& d = static_cast<const Derived&>(*this);
+    SampledSpectrum s;
+    for (int i = 0; i < kNumWavelengths; ++i) s[i] = d.Derived::value(w.lambda[i]);
     return s;
   }
 };
