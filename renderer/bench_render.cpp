@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <optional>
 
 #include <tbb/blocked_range.h>
 #include <tbb/info.h>
@@ -81,30 +82,30 @@ json run(const BenchOptions& o) {
   auto scene = load_scene(std::string(SWEEP_SOURCE_DIR) + "/scenes/cornell_diffuse.json", sets);
   int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
 
-  // Each timing is the best of three runs: the machines are shared, and the minimum is the least
-  // disturbed estimate of what the code costs.
+  // Each timing is the best of five runs, and the runs are interleaved (one thread, all threads,
+  // bare Embree, then again): the machines are shared, the minimum is the least disturbed estimate
+  // of what the code costs, and interleaving exposes all three timings to the same slow spells, so
+  // the ratios do not depend on when the host happened to be busy.
   RenderOptions ro;
   ro.spp = spp;
   ro.threads = 1;
   render(*scene, ro);  // warm-up: page in code and tables
   double rss_low_before = peak_rss_mb();
-  auto best_of_3 = [&](RenderOptions opts) {
-    RenderResult best = render(*scene, opts);
-    for (int i = 0; i < 2; ++i) {
-      RenderResult r = render(*scene, opts);
-      if (r.seconds < best.seconds) best = std::move(r);
-    }
-    return best;
-  };
-  RenderResult one = best_of_3(ro);
+  RenderOptions ro_all = ro;
+  ro_all.threads = threads;
+  std::optional<RenderResult> one, all;
+  double bare = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 5; ++i) {
+    RenderResult r1 = render(*scene, ro);
+    if (!one || r1.seconds < one->seconds) one = std::move(r1);
+    RenderResult rn = render(*scene, ro_all);
+    if (!all || rn.seconds < all->seconds) all = std::move(rn);
+    bare = std::min(bare, bare_embree_seconds(*scene, all->stats.rays + all->stats.shadow_rays, threads));
+  }
   double rss_low = peak_rss_mb();
-  ro.threads = threads;
-  RenderResult all = best_of_3(ro);
-  uint64_t pt_rays = all.stats.rays + all.stats.shadow_rays;
-  double bare = bare_embree_seconds(*scene, pt_rays, threads);
-  for (int i = 0; i < 2; ++i) bare = std::min(bare, bare_embree_seconds(*scene, pt_rays, threads));
-  ro.spp = spp * 8;
-  RenderResult many = render(*scene, ro);
+  uint64_t pt_rays = all->stats.rays + all->stats.shadow_rays;
+  ro_all.spp = spp * 8;
+  RenderResult many = render(*scene, ro_all);
   double rss_high = peak_rss_mb();
 
   json j;
@@ -112,17 +113,17 @@ json run(const BenchOptions& o) {
                ", max depth 5";
   j["spp"] = spp;
   j["threads"] = threads;
-  j["camera_samples_per_cpu_second"] = double(all.samples) / all.cpu_seconds;
-  j["camera_samples_per_second"] = double(all.samples) / all.seconds;
-  j["path_tracer_rays_per_second"] = double(pt_rays) / all.seconds;
-  j["rays_per_camera_sample"] = double(pt_rays) / double(all.samples);
+  j["camera_samples_per_cpu_second"] = double(all->samples) / all->cpu_seconds;
+  j["camera_samples_per_second"] = double(all->samples) / all->seconds;
+  j["path_tracer_rays_per_second"] = double(pt_rays) / all->seconds;
+  j["rays_per_camera_sample"] = double(pt_rays) / double(all->samples);
   j["bare_embree_rays_per_second"] = double(pt_rays) / bare;
-  j["path_tracer_over_embree_ray_rate"] = bare / all.seconds;
-  j["speedup_1_to_" + std::to_string(threads) + "_threads"] = one.seconds / all.seconds;
+  j["path_tracer_over_embree_ray_rate"] = bare / all->seconds;
+  j["speedup_1_to_" + std::to_string(threads) + "_threads"] = one->seconds / all->seconds;
   j["peak_rss_mb_at_" + std::to_string(spp) + "_spp"] = rss_low;
   j["peak_rss_mb_at_" + std::to_string(spp * 8) + "_spp"] = rss_high;
   j["rss_growth_mb_8x_samples"] = rss_high - std::max(rss_low, rss_low_before);
-  j["seconds"] = {{"one_thread", one.seconds}, {"all_threads", all.seconds}, {"bare_embree", bare}, {"8x_spp", many.seconds}};
+  j["seconds"] = {{"one_thread", one->seconds}, {"all_threads", all->seconds}, {"bare_embree", bare}, {"8x_spp", many.seconds}};
   return j;
 }
 

@@ -40,10 +40,29 @@ static uint32_t scrambled_dim0(uint32_t index, uint32_t seed) { return reverse_b
 
 // Owen-scrambled second dimension, built directly in reversed bit order (the reversed direction
 // numbers obey v' ← v' ^ (v' << 1) from v' = 1), so only the final reversal remains.
+// The map index → reversed point is linear over GF(2), so it is the XOR of one table entry per
+// index byte; a bit-by-bit loop branches on random index bits, which mispredicts half the time.
+struct Dim1ByteTables {
+  uint32_t t[4][256];
+  Dim1ByteTables() {
+    uint32_t v[32];
+    v[0] = 1;
+    for (int k = 1; k < 32; ++k) v[k] = v[k - 1] ^ (v[k - 1] << 1);
+    for (int b = 0; b < 4; ++b)
+      for (uint32_t x = 0; x < 256; ++x) {
+        uint32_t r = 0;
+        for (int k = 0; k < 8; ++k)
+          if (x >> k & 1) r ^= v[8 * b + k];
+        t[b][x] = r;
+      }
+  }
+};
+static const Dim1ByteTables kDim1;
+
 static uint32_t scrambled_dim1(uint32_t index, uint32_t seed) {
-  uint32_t r = 0;
-  for (uint32_t v = 1; index; index >>= 1, v ^= v << 1)
-    if (index & 1) r ^= v;
+  uint32_t r = kDim1.t[0][index & 0xFF];
+  if (index > 0xFF)  // rare: more than 256 samples a pixel
+    r ^= kDim1.t[1][index >> 8 & 0xFF] ^ kDim1.t[2][index >> 16 & 0xFF] ^ kDim1.t[3][index >> 24];
   return reverse_bits(laine_karras(r, seed));
 }
 

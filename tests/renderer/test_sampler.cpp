@@ -87,21 +87,22 @@ TEST_CASE("the per-dimension index shuffle is a permutation for power-of-two and
 TEST_CASE("the sampler's fast scrambled dimensions equal Owen scrambling of the Sobol' points", "[sampler]") {
   // The hot path builds scrambled points in reversed bit order; they must be the same numbers as
   // the reference composition owen_scramble(sobol_dimK(i)), which the (0,2) test above checks.
-  Sampler s(256, 11);
+  // 1024 points, so that the indices above 255 (the second byte table) are exercised too.
+  const int n = 1024, bits = 10;
+  Sampler s(n, 11);
   std::vector<float> xs, ys;
-  for (int i = 0; i < 256; ++i) {
+  for (int i = 0; i < n; ++i) {
     s.start_pixel_sample(1, 2, i);
     Vec2 p = s.get_2d();
     xs.push_back(p.x);
     ys.push_back(p.y);
   }
-  // Stratification: every 16 × 16 elementary interval holds one point, as for the reference.
-  std::vector<int> count(256, 0);
-  for (int i = 0; i < 256; ++i) count[std::min(15, int(xs[i] * 16)) * 16 + std::min(15, int(ys[i] * 16))]++;
-  CHECK(std::all_of(count.begin(), count.end(), [](int c) { return c == 1; }));
-  for (int a = 0; a <= 8; ++a) {
-    std::vector<int> c2(256, 0);
-    for (int i = 0; i < 256; ++i) c2[(std::min((1 << a) - 1, int(xs[i] * (1 << a))) << (8 - a)) | std::min((1 << (8 - a)) - 1, int(ys[i] * (1 << (8 - a))))]++;
+  // Stratification: every elementary interval 2^a × 2^(10−a) holds one point, as for the reference.
+  for (int a = 0; a <= bits; ++a) {
+    std::vector<int> c2(n, 0);
+    for (int i = 0; i < n; ++i)
+      c2[(std::min((1 << a) - 1, int(xs[i] * (1 << a))) << (bits - a)) | std::min((1 << (bits - a)) - 1, int(ys[i] * (1 << (bits - a))))]++;
+    INFO("split 2^" << a << " x 2^" << bits - a);
     CHECK(std::all_of(c2.begin(), c2.end(), [](int c) { return c == 1; }));
   }
 }
