@@ -13,7 +13,9 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 # -march=native would make CI binaries differ from developers'; AVX2 is on every machine here and
 # Embree picks its own kernels at run time anyway.
-add_compile_options(-Wall -Wextra -Wno-unused-parameter -mavx2 -mfma)
+# -fno-math-errno: sqrt and friends compile to single instructions instead of a guarded libm call
+# (results are identical; only errno, which nothing reads, is no longer set).
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -mavx2 -mfma -fno-math-errno)
 
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)

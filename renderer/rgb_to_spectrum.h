@@ -14,7 +14,8 @@ struct SigmoidPolynomial {
     float x = (c0 * t + c1) * t + c2;
     // Clamped rather than tested for ±inf (the limits 0 and 1): branch-free, so four wavelengths
     // vectorise, and x² cannot overflow.
-    x = std::clamp(x, -1e18f, 1e18f);
+    x = x < -1e18f ? -1e18f : x;  // (written as selects so they compile to min/max)
+    x = x > 1e18f ? 1e18f : x;
     return 0.5f + x / (2 * std::sqrt(1 + x * x));
   }
   float max_value() const;

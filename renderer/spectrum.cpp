@@ -1,5 +1,7 @@
 #include "renderer/spectrum.h"
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <vector>
 
@@ -26,10 +28,23 @@ class ConstantSpectrum final : public SpectrumAt<ConstantSpectrum> {
   float c_;
 };
 
-class SigmoidSpectrum final : public SpectrumAt<SigmoidSpectrum> {
+class SigmoidSpectrum final : public Spectrum {
  public:
   SigmoidSpectrum(SigmoidPolynomial p, float scale) : p_(p), scale_(scale) {}
   float value(float l) const override { return scale_ * p_(l); }
+  // Every diffuse bounce evaluates one of these: the four wavelengths in one SSE pass (the
+  // compiler will not vectorise the scalar form, whose clamp it turns into branches).
+  SampledSpectrum sample(const SampledWavelengths& w) const override {
+    static_assert(kNumWavelengths == 4);
+    __m128 t = _mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(w.lambda.data()), _mm_set1_ps(360.f)), _mm_set1_ps(1.f / 470.f));
+    __m128 x = _mm_add_ps(_mm_mul_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(p_.c0), t), _mm_set1_ps(p_.c1)), t), _mm_set1_ps(p_.c2));
+    x = _mm_min_ps(_mm_max_ps(x, _mm_set1_ps(-1e18f)), _mm_set1_ps(1e18f));
+    __m128 root = _mm_sqrt_ps(_mm_add_ps(_mm_set1_ps(1.f), _mm_mul_ps(x, x)));
+    __m128 y = _mm_add_ps(_mm_set1_ps(0.5f), _mm_div_ps(x, _mm_mul_ps(_mm_set1_ps(2.f), root)));
+    SampledSpectrum s;
+    _mm_storeu_ps(&s[0], _mm_mul_ps(y, _mm_set1_ps(scale_)));
+    return s;
+  }
   float max_value() const override { return scale_ * p_.max_value(); }
  private:
   SigmoidPolynomial p_;

@@ -144,3 +144,27 @@ TEST_CASE("blackbody emitters are normalised to their luminance and follow Planc
     }
   }
 }
+
+TEST_CASE("a spectrum's four-wavelength evaluation equals its value at each wavelength", "[color]") {
+  // sample() has its own vectorised or devirtualised code per spectrum class: it must be the
+  // same function as value(). Tolerance 1e-6 relative: only fused multiply-adds may differ.
+  std::vector<SpectrumPtr> spectra = {make_constant_spectrum(0.3f),
+                                      make_rgb_albedo({0.8f, 0.2f, 0.1f}),
+                                      make_rgb_albedo({0.f, 0.f, 1.f}),  // saturated: large sigmoid argument
+                                      make_rgb_albedo({1.f, 1.f, 1.f}),
+                                      make_rgb_unbounded({3.f, 1.f, 0.5f}),
+                                      make_rgb_illuminant({1.f, 0.5f, 0.25f}),
+                                      make_blackbody(3000.f, 2.f),
+                                      make_d65(),
+                                      make_piecewise_linear({400.f, 500.f, 700.f}, {0.f, 1.f, 0.5f})};
+  for (size_t k = 0; k < spectra.size(); ++k)
+    for (float u : {0.f, 0.1f, 0.37f, 0.5f, 0.93f, 0.999f}) {
+      SampledWavelengths w = SampledWavelengths::sample_uniform(u);
+      SampledSpectrum s = spectra[k]->sample(w);
+      for (int i = 0; i < kNumWavelengths; ++i) {
+        float v = spectra[k]->value(w.lambda[i]);
+        INFO("spectrum " << k << " at " << w.lambda[i] << " nm");
+        CHECK(std::abs(s[i] - v) <= 1e-6f * std::max(1.f, std::abs(v)));
+      }
+    }
+}
