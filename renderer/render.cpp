@@ -65,13 +65,14 @@ RenderResult render(const Scene& scene, const RenderOptions& opts) {
     });
   }
 
+  const Sampler sampler_prototype(res.spp, res.seed);  // its permutation table is shared by the copies
   tbb::task_arena arena(res.threads);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, n_tiles, 1), [&](const tbb::blocked_range<int>& range) {
       set_embree_thread_flags();
       TraceStats local;
       uint64_t local_nonfinite = 0;
-      Sampler sampler(res.spp, res.seed);
+      Sampler sampler = sampler_prototype;
       std::vector<float> aov(n_aov);
       std::vector<double> aov_sum(n_aov);
       for (int tile = range.begin(); tile != range.end(); ++tile) {

@@ -126,7 +126,22 @@ static float to_unit_float(uint32_t v) { return std::min(float(v) * 0x1p-32f, kO
 // nested-scramble family (e.g. Owen scrambling of the index bits) makes every dimension a scramble
 // of the same van der Corput point, and then dimensions share their leading bits, which a test
 // below catches and which visibly biased the rendered PSFs.
+Sampler::Sampler(int spp, uint64_t seed) : spp_(uint32_t(spp)), pow2_((spp_ & (spp_ - 1)) == 0), seed_(seed) {
+  // Dimension d's permutation is row d: at most 2^20 entries in all (2 MB), and 128 rows cover
+  // the dimensions of a depth-20 path. Rows are drawn from (d, seed) only, so every pixel shares
+  // them; the per-pixel mask in shuffle() makes the pairing between dimensions differ by pixel.
+  if (!pow2_ || spp_ > 65536) return;
+  table_rows_ = std::min<uint32_t>(128, (1u << 20) / spp_);
+  auto t = std::make_shared<std::vector<uint16_t>>(size_t(table_rows_) * spp_);
+  for (uint32_t d = 0; d < table_rows_; ++d) {
+    uint32_t p = uint32_t(hash_combine(seed_, 0x51ed270b0000ULL + d));
+    for (uint32_t i = 0; i < spp_; ++i) (*t)[size_t(d) * spp_ + i] = uint16_t(permutation_element_pow2(i, spp_ - 1, p));
+  }
+  table_ = std::move(t);
+}
+
 uint32_t Sampler::shuffle(uint32_t seed) const {
+  if (dim_ < table_rows_) return (*table_)[size_t(dim_) * spp_ + ((index_ ^ seed) & (spp_ - 1))];
   return pow2_ ? permutation_element_pow2(index_, spp_ - 1, seed) : permutation_element(index_, spp_, seed);
 }
 

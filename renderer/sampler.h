@@ -1,11 +1,17 @@
 // The low-discrepancy sampler: padded, Owen-scrambled Sobol' (0,2)-sequence points.
-// Every dimension pair draws from the first two Sobol' dimensions under its own random permutation
-// of the sample index and its own nested uniform (Owen) scramble, both hashed from
-// (pixel, dimension, seed). A sample's values are therefore a pure function of
-// (pixel, sample index, dimension, seed): the image does not depend on how pixels are shared out
-// among threads, and no state crosses pixels.
+// Every dimension pair draws from the first two Sobol' dimensions under a random permutation of the
+// sample index and its own nested uniform (Owen) scramble hashed from (pixel, dimension, seed).
+// The permutation decorrelates the dimensions (without it every dimension would be a scramble of
+// the same van der Corput point). For a power-of-two spp it is a table lookup: one random
+// permutation per dimension, drawn once per render from (dimension, seed), applied to the index
+// XOR a per-pixel, per-dimension mask, so each pixel still pairs its dimensions its own way;
+// otherwise (and past the table's dimensions) Kensler's hashed permutation per (pixel, dimension).
+// A sample's values are a pure function of (pixel, sample index, dimension, seed, spp): the image
+// does not depend on how pixels are shared out among threads, and no state crosses pixels.
 #pragma once
 #include <cstdint>
+#include <memory>
+#include <vector>
 
 #include "renderer/math.h"
 
@@ -23,7 +29,9 @@ uint32_t sobol_dim1(uint32_t index);
 
 class Sampler {
  public:
-  Sampler(int spp, uint64_t seed) : spp_(uint32_t(spp)), pow2_((spp_ & (spp_ - 1)) == 0), seed_(seed) {}
+  // Builds the permutation table (up to 2 MB, a few ms): construct one per render and copy it to
+  // the workers, which share the table.
+  Sampler(int spp, uint64_t seed);
   void start_pixel_sample(int px, int py, int sample_index) {
     pixel_hash_ = hash_combine(hash_combine(uint64_t(uint32_t(px)), uint64_t(uint32_t(py))), seed_);
     index_ = uint32_t(sample_index) % spp_;  // once here, not in every dimension's shuffle
@@ -39,6 +47,9 @@ class Sampler {
   uint32_t spp_;
   bool pow2_;  // spp a power of two: the index permutation needs no cycle walk
   uint64_t seed_;
+  // table_rows_ dimensions × spp entries, row d the permutation of dimension d; empty unless pow2_.
+  std::shared_ptr<const std::vector<uint16_t>> table_;
+  uint32_t table_rows_ = 0;
   uint64_t pixel_hash_ = 0;
   uint32_t index_ = 0, dim_ = 0;
 };

@@ -113,7 +113,9 @@ TEST_CASE("different dimensions of a pixel's samples are independent", "[sampler
   // dimensions over one pixel's 1024 samples (8 × 8 bins, expected 16 each) must look uniform; a
   // structured permutation (e.g. Owen scrambling of the index) makes dimensions share leading
   // bits and fails this with chi2 in the thousands.
-  for (int pair : {1, 2, 5}) {
+  // Gaps 1, 2 and 5 compare dimensions inside the shared permutation table; gap 70 puts the second
+  // dimension past the table's 128 rows, where the per-pixel hashed permutation takes over.
+  for (int pair : {1, 2, 5, 70}) {
     Sampler s(1024, 99);
     std::vector<int> bins(64, 0);
     for (int i = 0; i < 1024; ++i) {
