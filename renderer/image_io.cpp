@@ -46,9 +46,12 @@ AtomicOutput::AtomicOutput(std::string final_path) : final_(std::move(final_path
   static std::atomic<int> counter{0};
   fs::path f(final_);
   fs::path dir = f.has_parent_path() ? f.parent_path() : fs::path(".");
-  temp_ = (dir / ("." + f.stem().string() + ".tmp" + std::to_string(getpid()) + "_" +
-                  std::to_string(counter++) + f.extension().string()))
-              .string();
+  // Built by appending: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string&&.
+  std::string name = ".";
+  name += f.stem().string();
+  name += ".tmp" + std::to_string(getpid()) + "_" + std::to_string(counter++);
+  name += f.extension().string();
+  temp_ = (dir / name).string();
 }
 
 AtomicOutput::~AtomicOutput() {
@@ -174,7 +177,8 @@ const OiioModule& oiio() {
         if (r.read && r.write_rgb8) return r;
       }
       const char* e = dlerror();
-      errors += std::string(" ") + (e ? e : c + ": missing symbols");
+      errors += ' ';
+      errors += e ? std::string(e) : c + ": missing symbols";
     }
     throw std::runtime_error("cannot load the OpenImageIO module libsweep_oiio.so:" + errors);
   }();
