@@ -121,11 +121,11 @@ uint32_t sobol_dim1(uint32_t index) {
 
 static float to_unit_float(uint32_t v) { return std::min(float(v) * 0x1p-32f, kOneMinusEpsilon); }
 
-// A pseudo-random permutation of the sample index within the pixel's spp, different per dimension
-// (Kensler's cycle-walking hash). It must be unrelated to the scrambles: a permutation from the
-// nested-scramble family (e.g. Owen scrambling of the index bits) makes every dimension a scramble
-// of the same van der Corput point, and then dimensions share their leading bits, which a test
-// below catches and which visibly biased the rendered PSFs.
+// The sample index is permuted per dimension by Kensler's hash (from a table or directly). It must
+// be unrelated to the scrambles: a permutation from the nested-scramble family (e.g. Owen
+// scrambling of the index bits) makes every dimension a scramble of the same van der Corput point,
+// and then dimensions share their leading bits, which a test catches (tests/renderer/
+// test_sampler.cpp) and which visibly biased the rendered PSFs.
 Sampler::Sampler(int spp, uint64_t seed) : spp_(uint32_t(spp)), pow2_((spp_ & (spp_ - 1)) == 0), seed_(seed) {
   // Dimension d's permutation is row d: at most 2^20 entries in all (2 MB), and 128 rows cover
   // the dimensions of a depth-20 path. Rows are drawn from (d, seed) only, so every pixel shares
