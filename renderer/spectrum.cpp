@@ -3,6 +3,7 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "renderer/rgb_to_spectrum.h"
@@ -175,6 +176,47 @@ SpectrumPtr make_blackbody(float kelvin, float scale) { return std::make_shared<
 
 SpectrumPtr make_piecewise_linear(std::vector<float> nm, std::vector<float> values) {
   return std::make_shared<PiecewiseLinearSpectrum>(std::move(nm), std::move(values));
+}
+
+namespace {
+// The visible density's constants, from its closed-form CDF: with a = 0.0072/nm and centre 538 nm,
+// ∫ sech²(a(λ − 538)) dλ = tanh(a(λ − 538)) / a, so over the range the mass is (t_hi + t_lo) / a.
+struct VisibleDensity {
+  static constexpr float a = 0.0072f, centre = 538.f;
+  float t_lo = std::tanh(a * (centre - kLambdaMin)), t_hi = std::tanh(a * (kLambdaMax - centre));
+  float norm = a / (t_hi + t_lo);  // 1 / mass
+};
+const VisibleDensity kVisible;
+
+// Inverse of the CDF (tanh(a(λ − 538)) + t_lo) / (t_hi + t_lo); since tanh(a(λ − 538)) = t at the
+// sample, its density sech² = 1 − t² comes without a cosh (every camera sample draws four).
+float sample_visible(float u, float* pdf) {
+  float t = u * (kVisible.t_hi + kVisible.t_lo) - kVisible.t_lo;
+  *pdf = kVisible.norm * (1 - t * t);
+  float atanh_t = 0.5f * std::log((1 + t) / (1 - t));
+  return std::clamp(kVisible.centre + atanh_t / kVisible.a, kLambdaMin, kLambdaMax);
+}
+}  // namespace
+
+float visible_wavelength_pdf(float lambda) {
+  if (!(lambda >= kLambdaMin && lambda <= kLambdaMax)) return 0;
+  float c = std::cosh(kVisible.a * (lambda - kVisible.centre));
+  return kVisible.norm / (c * c);
+}
+
+float sample_visible_wavelength(float u) {
+  float pdf;
+  return sample_visible(u, &pdf);
+}
+
+SampledWavelengths SampledWavelengths::sample_visible(float u) {
+  SampledWavelengths w;
+  for (int i = 0; i < kNumWavelengths; ++i) {
+    float ui = u + float(i) / kNumWavelengths;
+    if (ui >= 1) ui -= 1;
+    w.lambda[i] = sweep::sample_visible(ui, &w.pdf[i]);
+  }
+  return w;
 }
 
 Vec3 to_xyz(const SampledSpectrum& L, const SampledWavelengths& w) {

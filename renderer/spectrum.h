@@ -79,6 +79,10 @@ struct SampledWavelengths {
     w.pdf.fill(1.f / span);
     return w;
   }
+  // The renderer's choice: four wavelengths stratified in [0,1) (u, u + 1/4, ...), each mapped
+  // through the visible importance density visible_wavelength_pdf(), so that samples go where the
+  // CIE matching functions are large rather than a third of them to the dim ends of 360-830 nm.
+  static SampledWavelengths sample_visible(float u);
   bool secondary_terminated() const { return pdf[1] == 0; }
   void terminate_secondary() {
     if (secondary_terminated()) return;
@@ -91,6 +95,12 @@ struct SampledWavelengths {
     return s;
   }
 };
+
+// p(λ) ∝ 1 / cosh²(0.0072 (λ − 538 nm)) on [kLambdaMin, kLambdaMax], normalised there (the density
+// pbrt-v4 samples, after Radziszewski et al. 2009: close to the luminance response, with tails that
+// keep every visible wavelength reachable); 0 outside. Its inverse CDF is sample_visible_wavelength.
+float visible_wavelength_pdf(float lambda);
+float sample_visible_wavelength(float u);
 
 // A spectral distribution: reflectance, emission or index of refraction.
 class Spectrum {

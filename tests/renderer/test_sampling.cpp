@@ -1,9 +1,11 @@
-// Chi-square tests of the warps (cosine hemisphere, sphere, cone, disc, triangle) and of the
-// piecewise-constant distributions, and of the chi-square helper itself on a wrong density.
+// Chi-square tests of the warps (cosine hemisphere, sphere, cone, disc, triangle), of the
+// piecewise-constant distributions and the visible-wavelength density, and of the chi-square
+// helper itself on a wrong density.
 #include <catch2/catch.hpp>
 
 #include "renderer/sampler.h"
 #include "renderer/sampling.h"
+#include "renderer/spectrum.h"
 #include "tests/support/chi2.h"
 
 using namespace sweep;
@@ -118,4 +120,29 @@ TEST_CASE("tent and truncated Gaussian filter sampling match their densities", "
   }, integrate_pdf([&](double x, double y) { return g(x) * g(y); }));
   INFO(rg.summary());
   CHECK(rg.p_value > kAlpha);
+}
+
+TEST_CASE("visible wavelengths: samples follow the density they report, which integrates to 1", "[chi2][sampling]") {
+  // The density by the midpoint rule on 0.01 nm steps: its own error is ~1e-9, so 1e-5 only
+  // allows float rounding; a wrong normalisation constant is off by far more.
+  double mass = 0;
+  for (double l = kLambdaMin + 0.005; l < kLambdaMax; l += 0.01) mass += visible_wavelength_pdf(float(l)) * 0.01;
+  CHECK(mass == Approx(1.0).epsilon(1e-5));
+  CHECK(visible_wavelength_pdf(kLambdaMin - 1) == 0);
+  CHECK(visible_wavelength_pdf(kLambdaMax + 1) == 0);
+  // Every one of the four stratified wavelengths, drawn from a uniform u, has that density: a
+  // chi-square over 47 bins of 10 nm (the y axis is a dummy single bin).
+  Pcg32 rng(11);
+  Chi2Domain d{kLambdaMin, kLambdaMax, 0, 1, 47, 1};
+  for (int i = 0; i < kNumWavelengths; ++i) {
+    bool pdf_ok = true;
+    auto r = chi2_test(d, kN, [&]() -> std::optional<Vec2> {
+      SampledWavelengths w = SampledWavelengths::sample_visible(rng.next_float());
+      pdf_ok &= std::abs(w.pdf[i] - visible_wavelength_pdf(w.lambda[i])) <= 1e-7f;
+      return Vec2{w.lambda[i], 0.5f};
+    }, integrate_pdf([](double l, double) { return visible_wavelength_pdf(float(l)); }, 16));
+    INFO("wavelength " << i << ": " << r.summary());
+    CHECK(r.p_value > kAlpha);
+    CHECK(pdf_ok);
+  }
 }
