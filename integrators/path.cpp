@@ -6,12 +6,39 @@
 // the camera ray's first hit beside the beauty pass.
 // max_depth counts scattering events: max_depth 1 gives direct lighting only (pbrt-v4's convention).
 // Russian roulette starts after rr_depth bounces, survival probability min(1, max throughput).
+// A cut-out's hole (a pass-through event) is not a bounce: the ray goes on unchanged and MIS keeps
+// the last scattering vertex; shadow rays cross cut-outs weighted by their pass-through fraction.
 #include "integrators/aov_writer.h"
 #include "integrators/integrator.h"
 #include "renderer/scene.h"
 
 namespace sweep {
 namespace {
+
+// A path or a shadow ray crosses at most this many cut-out surfaces (a guard against a stack of
+// coincident sheets, not a limit any real scene meets).
+constexpr int kMaxPassThroughs = 64;
+
+// Fraction of light reaching tmax along a shadow ray: 0 or 1 for opaque blockers, and through
+// cut-outs the product of their pass-through fractions (one intersection per surface crossed).
+float shadow_transmittance(const Scene& scene, Vec3 o, Vec3 d, float tmax, float time, const SampledWavelengths& w,
+                           TraceStats& stats) {
+  ++stats.shadow_rays;
+  if (!scene.any_pass_through) return scene.accel.occluded(o, d, tmax, time) ? 0.f : 1.f;
+  float T = 1;
+  for (int crossing = 0; crossing <= kMaxPassThroughs; ++crossing) {
+    if (crossing > 0) ++stats.shadow_rays;
+    SurfaceHit h;
+    if (!scene.accel.intersect(Ray{o, d, tmax, time}, h)) return T;
+    const SceneObject& obj = scene.object(h.object);
+    T *= obj.material ? obj.material->pass_through(TextureContext{h.p, h.uv}, w) : 0.f;
+    if (T == 0) return 0;
+    Vec3 beyond = offset_ray_origin(h.p, h.ng, d);
+    tmax -= dot(beyond - o, d);
+    o = beyond;
+  }
+  return 0;
+}
 
 class PathIntegrator final : public Integrator {
  public:
@@ -26,6 +53,7 @@ class PathIntegrator final : public Integrator {
     float prev_pdf = 0;
     Vec3 prev_p = ray.o;
     const float time = ray.time;
+    int bounces = 0, pass_throughs = 0;  // scattering vertices so far; cut-out holes crossed
     for (int depth = 0;; ++depth) {
       SurfaceHit hit;
       ++stats.rays;
@@ -57,7 +85,7 @@ class PathIntegrator final : public Integrator {
           }
         }
       }
-      if (!obj.material || depth == max_depth_) break;
+      if (!obj.material || bounces == max_depth_) break;
 
       // Shading frame on the side the ray arrives from.
       Vec3 wo_world = -ray.d;
@@ -85,11 +113,10 @@ class PathIntegrator final : public Integrator {
           if (!f.is_black() && geometric_reflection == (wi.z * wo.z > 0)) {
             Vec3 o = offset_ray_origin(hit.p, hit.ng, ls->wi);
             float tmax = std::isinf(ls->dist) ? std::numeric_limits<float>::infinity() : ls->dist * (1 - 1e-3f);
-            ++stats.shadow_rays;
-            if (!scene.accel.occluded(o, ls->wi, tmax, time)) {
+            if (float T = shadow_transmittance(scene, o, ls->wi, tmax, time, w, stats); T > 0) {
               float light_pdf = pmf * ls->pdf;
               float mis = power_heuristic(light_pdf, mat.pdf(tc, wo, wi, w));
-              L += beta * f * ls->L * (std::abs(wi.z) * mis / light_pdf);
+              L += beta * f * ls->L * (T * std::abs(wi.z) * mis / light_pdf);
             }
           }
         }
@@ -102,6 +129,15 @@ class PathIntegrator final : public Integrator {
       Vec2 ub = sampler.get_2d();
       auto bs = mat.sample(tc, wo, uc, ub, w);
       if (!bs || bs->pdf == 0 || bs->f.is_black()) break;
+      if (bs->pass_through) {
+        // Straight on from just beyond the surface; specular, prev_pdf and prev_p stay those of
+        // the last scattering vertex, whose light sample the shadow ray already took through here.
+        if (++pass_throughs > kMaxPassThroughs) break;
+        beta *= bs->f * (std::abs(bs->wi.z) / bs->pdf);
+        ray = Ray{offset_ray_origin(hit.p, hit.ng, ray.d), ray.d, std::numeric_limits<float>::infinity(), time};
+        continue;
+      }
+      ++bounces;
       Vec3 wi_world = frame.to_world(bs->wi);
       if (dot(wi_world, hit.ng) * dot(wo_world, hit.ng) <= 0 && !bs->delta) {
         // Reflection by the shading normal into the geometric surface: no valid path.
@@ -114,7 +150,7 @@ class PathIntegrator final : public Integrator {
       prev_p = hit.p;
       ray = Ray{offset_ray_origin(hit.p, hit.ng, wi_world), wi_world, std::numeric_limits<float>::infinity(), time};
 
-      if (depth + 1 >= rr_depth_) {
+      if (bounces >= rr_depth_) {
         float q = std::min(1.f, beta.max() * eta_scale);
         if (sampler.get_1d() >= q) break;
         beta *= 1 / q;

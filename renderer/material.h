@@ -20,6 +20,9 @@ struct BsdfSample {
   // For a refraction, the relative index η_t/η_i the path crossed (f then carries 1/η²); the
   // integrator multiplies it back out for Russian roulette only. 1 for everything else.
   float eta = 1;
+  // The ray went straight on, unchanged (a cut-out's hole): not a scattering vertex. The integrator
+  // continues the ray and keeps the last real vertex for MIS; it does not count as a bounce.
+  bool pass_through = false;
 };
 
 class Material {
@@ -32,6 +35,12 @@ class Material {
                                            SampledWavelengths& w) const = 0;
   // True if every lobe is a delta: light sampling is then skipped at this vertex.
   virtual bool is_delta() const { return false; }
+  // The fraction of light that a straight line carries through the surface here unchanged (the
+  // holes of a cut-out): shadow rays cross such surfaces weighted by it. 0 for an opaque surface;
+  // may_pass_through() says whether it can ever be more, so scenes without cut-outs keep the
+  // plain occlusion test.
+  virtual float pass_through(const TextureContext& tc, const SampledWavelengths& w) const { return 0; }
+  virtual bool may_pass_through() const { return false; }
   // The albedo-like colour shown by the AOV pass (a rough reflectance).
   virtual SampledSpectrum albedo(const TextureContext& tc, const SampledWavelengths& w) const { return SampledSpectrum(0.f); }
 };

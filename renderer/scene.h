@@ -40,6 +40,7 @@ struct Scene {
   std::unique_ptr<Camera> camera;
   std::unique_ptr<Integrator> integrator;
   EmbreeScene accel;
+  bool any_pass_through = false;  // some material lets shadow rays through (cut-outs)
 
   const SceneObject& object(int i) const { return objects[i]; }
   // Light choice probability of light `i`.

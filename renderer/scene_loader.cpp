@@ -232,6 +232,7 @@ std::unique_ptr<Scene> load_scene_json(json j, const std::string& file) {
       ep.check_unused();
     }
     if (!o.material && !o.emission) op.fail("needs a material or an emission (or both)");
+    if (o.material && o.material->may_pass_through()) scene->any_pass_through = true;
     op.check_unused();
     scene->objects.push_back(std::move(o));
   }

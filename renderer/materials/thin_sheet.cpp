@@ -3,8 +3,8 @@
 // With probability 1 − α light passes straight through, unchanged (a delta event that does not
 // end the path); otherwise the inner material (default diffuse 0.5) scatters, its value weighted
 // by α. α is the mean of the texture over the sampled wavelengths (use a grey texture).
-// Shadow rays do not see through the cut-outs: light arriving through a hole is found by BSDF
-// sampling only (unbiased, noisier), and each pass-through counts towards max_depth.
+// Shadow rays cross the sheet weighted by 1 − α, so light through a hole is found by light
+// sampling too; a pass-through is not a bounce (it does not count towards max_depth).
 #include "renderer/material.h"
 
 namespace sweep {
@@ -23,7 +23,11 @@ class ThinSheet final : public Material {
   std::optional<BsdfSample> sample(const TextureContext& tc, Vec3 wo, float uc, Vec2 u, SampledWavelengths& w) const override {
     if (wo.z == 0) return std::nullopt;
     const float a = alpha(tc, w), pass = 1 - a;
-    if (uc < pass) return BsdfSample{SampledSpectrum(pass / std::abs(wo.z)), -wo, pass, true};
+    if (uc < pass) {
+      BsdfSample s{SampledSpectrum(pass / std::abs(wo.z)), -wo, pass, true};
+      s.pass_through = true;
+      return s;
+    }
     auto s = inner_->sample(tc, wo, std::min((uc - pass) / a, kOneMinusEpsilon), u, w);
     if (!s) return std::nullopt;
     s->f *= a;
@@ -31,6 +35,8 @@ class ThinSheet final : public Material {
     return s;
   }
   bool is_delta() const override { return inner_->is_delta(); }
+  float pass_through(const TextureContext& tc, const SampledWavelengths& w) const override { return 1 - alpha(tc, w); }
+  bool may_pass_through() const override { return true; }
   SampledSpectrum albedo(const TextureContext& tc, const SampledWavelengths& w) const override {
     return inner_->albedo(tc, w) * alpha(tc, w);
   }

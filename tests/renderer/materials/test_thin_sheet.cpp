@@ -1,5 +1,6 @@
 // Thin sheet (alpha cut-out): pass-through probability 1 − α straight through as a delta event,
-// the inner lobe scaled by α, and a rendered sheet that lets the environment through.
+// the inner lobe scaled by α, a rendered sheet that lets the environment through, and light
+// sampling through the holes.
 #include <catch2/catch.hpp>
 
 #include "tests/renderer/materials/bsdf_util.h"
@@ -76,4 +77,45 @@ TEST_CASE("thin_sheet alpha can be a texture (a checker mask)", "[bsdf][thin_she
   }
   CHECK(m->eval(TextureContext{{}, {0.2f, 0.2f}}, wo, {0, 0, 1}, w)[0] == 0);
   CHECK(m->eval(TextureContext{{}, {0.7f, 0.2f}}, wo, {0, 0, 1}, w)[0] == Approx(0.5 * kInvPi));
+}
+
+TEST_CASE("light reaches a floor through a cut-out sheet by light sampling: (1 - alpha) of the unshaded floor", "[thin_sheet][render]") {
+  // A small quad light at y = 1 shines down on a diffuse floor at y = 0; a wide sheet (α = 0.25,
+  // black where solid) hangs between them at y = 0.5, and the camera under it looks at the floor.
+  // With nothing else in the scene the floor's radiance is its direct light times 1 − α = 0.75,
+  // at any max_depth. The sheet's holes must (1) let shadow rays through weighted by 1 − α and
+  // (2) not be bounces that reset MIS: blocked shadow rays give 0.75·(BSDF share only) at
+  // max_depth 1, and a pass-through treated as specular double-counts (ratio above 0.75).
+  auto scene_json = [](bool with_sheet, int max_depth) {
+    json objects = {
+        {{"name", "floor"},
+         {"shape", {{"type", "quad"}, {"corner", {-3, 0, 3}}, {"edge1", {6, 0, 0}}, {"edge2", {0, 0, -6}}}},
+         {"material", {{"type", "diffuse"}, {"reflectance", 0.5}}}},
+        {{"name", "lamp"},
+         {"shape", {{"type", "quad"}, {"corner", {-0.1, 1, -0.1}}, {"edge1", {0.2, 0, 0}}, {"edge2", {0, 0, 0.2}}}},
+         {"emission", {{"radiance", {20, 20, 20}}}}}};
+    if (with_sheet)
+      objects.push_back({{"name", "sheet"},
+                         {"shape", {{"type", "quad"}, {"corner", {-3, 0.5, -3}}, {"edge1", {6, 0, 0}}, {"edge2", {0, 0, 6}}}},
+                         {"material", {{"type", "thin_sheet"}, {"alpha", 0.25},
+                                       {"material", {{"type", "diffuse"}, {"reflectance", 0.0}}}}}});
+    return json{{"film", {{"resolution", {24, 24}}}},
+                {"integrator", {{"type", "path"}, {"max_depth", max_depth}}},
+                {"camera", {{"type", "pinhole"}, {"fov", 10}, {"look_at", {{"eye", {0, 0.3, 1.5}}, {"target", {0, 0, 0}}}}}},
+                {"objects", objects}};
+  };
+  for (int max_depth : {1, 5}) {
+    PixelMean open = centre_mean(render_scene(*scene_from(scene_json(false, max_depth)), 256), 6);
+    PixelMean sheet = centre_mean(render_scene(*scene_from(scene_json(true, max_depth)), 256), 6);
+    double ratio = sheet.mean / open.mean;
+    // The standard error of the ratio from both means' (pixel-to-pixel spread, which here is mostly
+    // Monte Carlo noise plus a little lighting gradient, so it overstates the error).
+    double sigma = ratio * std::sqrt(sqr(sheet.stderr_ / sheet.mean) + sqr(open.stderr_ / open.mean));
+    INFO("max_depth " << max_depth << ": open " << open.mean << " ± " << open.stderr_ << ", sheet " << sheet.mean << " ± "
+                      << sheet.stderr_ << ", ratio " << ratio << " ± " << sigma);
+    CHECK(std::abs(ratio - 0.75) <= 4 * sigma + 0.005);
+    // Light sampling through the holes keeps the noise of the open floor: found by BSDF sampling
+    // alone (the small lamp subtends ~0.04 sr) the sheet's relative spread would be several times larger.
+    CHECK(sheet.stderr_ / sheet.mean <= 1.5 * open.stderr_ / open.mean + 0.002);
+  }
 }
