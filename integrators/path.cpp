@@ -85,24 +85,33 @@ class PathIntegrator final : public Integrator {
           }
         }
       }
-      if (!obj.material || bounces == max_depth_) break;
+      if (!obj.material) break;
+      TextureContext tc{hit.p, hit.uv};
+      const Material& mat = *obj.material;
+      if (bounces == max_depth_) {
+        // No scattering left, but a cut-out's holes still pass the ray on (the last vertex's shadow
+        // ray crossed them, and MIS counts on this path for the rest of the light behind them).
+        float pass = mat.may_pass_through() ? mat.pass_through(tc, w) : 0.f;
+        if (pass == 0 || ++pass_throughs > kMaxPassThroughs) break;
+        beta *= pass;
+        ray = Ray{offset_ray_origin(hit.p, hit.ng, ray.d), ray.d, std::numeric_limits<float>::infinity(), time};
+        continue;
+      }
 
       // Shading frame on the side the ray arrives from.
       Vec3 wo_world = -ray.d;
       Frame frame(hit.ns);
       Vec3 wo = frame.to_local(wo_world);
       if (wo.z == 0) break;
-      TextureContext tc{hit.p, hit.uv};
-      const Material& mat = *obj.material;
 
       // Next-event estimation.
       if (!mat.is_delta() && !scene.lights.empty()) {
-        // The light is chosen by ul.x, which is then remapped to a fresh uniform for the light's
-        // own sample: one sampler dimension fewer per vertex (with a single light the remap is the
-        // identity).
-        float pmf;
+        // A light choice takes its own dimension only when there is a choice: remapping the light
+        // sample's coordinate instead would spend its bits on the choice (and a mesh light spends
+        // more on its triangle).
+        float pmf = 1;
+        int li = scene.lights.size() > 1 ? scene.light_choice.sample_discrete(sampler.get_1d(), &pmf) : 0;
         Vec2 ul = sampler.get_2d();
-        int li = scene.light_choice.sample_discrete(ul.x, &pmf, &ul.x);
         const Light& light = *scene.lights[li];
         if (auto ls = light.sample(hit.p, time, ul, w)) {
           Vec3 wi = frame.to_local(ls->wi);
@@ -121,6 +130,7 @@ class PathIntegrator final : public Integrator {
           }
         }
       } else {
+        if (scene.lights.size() > 1) sampler.get_1d();
         sampler.get_2d();  // keep the dimension layout the same on every vertex
       }
 

@@ -2,10 +2,11 @@
 // Every dimension pair draws from the first two Sobol' dimensions under a random permutation of the
 // sample index and its own nested uniform (Owen) scramble hashed from (pixel, dimension, seed).
 // The permutation decorrelates the dimensions (without it every dimension would be a scramble of
-// the same van der Corput point). For a power-of-two spp it is a table lookup: one random
-// permutation per dimension, drawn once per render from (dimension, seed), applied to the index
-// XOR a per-pixel, per-dimension mask, so each pixel still pairs its dimensions its own way;
-// otherwise (and past the table's dimensions) Kensler's hashed permutation per (pixel, dimension).
+// the same van der Corput point). For a power-of-two spp up to 65536 and the table's first
+// dimensions (128, fewer above 8192 spp: the table holds 2^20 entries) it is a table lookup: one
+// random permutation per dimension, drawn once per render from (dimension, seed), applied to the
+// index XOR a per-pixel, per-dimension mask, so each pixel still pairs its dimensions its own way;
+// otherwise Kensler's hashed permutation per (pixel, dimension).
 // A sample's values are a pure function of (pixel, sample index, dimension, seed, spp): the image
 // does not depend on how pixels are shared out among threads, and no state crosses pixels.
 #pragma once

@@ -35,7 +35,11 @@ class ThinSheet final : public Material {
     return s;
   }
   bool is_delta() const override { return inner_->is_delta(); }
-  float pass_through(const TextureContext& tc, const SampledWavelengths& w) const override { return 1 - alpha(tc, w); }
+  // The holes, plus the holes of an inner cut-out where this one is solid.
+  float pass_through(const TextureContext& tc, const SampledWavelengths& w) const override {
+    float a = alpha(tc, w);
+    return 1 - a + a * inner_->pass_through(tc, w);
+  }
   bool may_pass_through() const override { return true; }
   SampledSpectrum albedo(const TextureContext& tc, const SampledWavelengths& w) const override {
     return inner_->albedo(tc, w) * alpha(tc, w);

@@ -34,8 +34,29 @@ TEST_CASE("thin_sheet passes 1 - alpha straight through and scales the inner lob
   }
   // Binomial, 4 standard deviations.
   CHECK(std::abs(double(passed) / n - (1 - alpha)) <= 4 * std::sqrt(alpha * (1 - alpha) / n));
+  CHECK(m->pass_through(tc, w) == Approx(1 - alpha));  // what shadow rays see
   auto est = sampled_albedo(*m, wo, 50000);
   CHECK(est.mean == Approx(1 - alpha + alpha * 0.8).margin(4 * est.stderr_ + 1e-4));
+}
+
+TEST_CASE("a cut-out inside a cut-out: shadow rays see the holes that sampling passes through", "[bsdf][thin_sheet]") {
+  // Outer α = 0.5 around inner α = 0.4: a ray passes with probability 0.5 + 0.5 · 0.6 = 0.8, and
+  // pass_through() (the shadow rays' weight) must say the same, or light sampling and BSDF
+  // sampling would disagree about the same path.
+  MaterialPtr m = material_from({{"type", "thin_sheet"}, {"alpha", 0.5},
+                                 {"material", {{"type", "thin_sheet"}, {"alpha", 0.4}}}});
+  TextureContext tc{};
+  auto w = wavelengths_at(550);
+  Vec3 wo = normalize(Vec3{0.1f, -0.2f, 0.9f});
+  Pcg32 rng(10);
+  const int n = 40000;
+  int passed = 0;
+  for (int i = 0; i < n; ++i) {
+    auto s = m->sample(tc, wo, rng.next_float(), {rng.next_float(), rng.next_float()}, w);
+    if (s && s->pass_through) ++passed;
+  }
+  CHECK(m->pass_through(tc, w) == Approx(0.8));
+  CHECK(std::abs(double(passed) / n - 0.8) <= 4 * std::sqrt(0.8 * 0.2 / n));
 }
 
 TEST_CASE("a thin sheet in a uniform environment shows (1 - alpha) L + alpha R L", "[furnace][thin_sheet]") {
@@ -117,5 +138,36 @@ TEST_CASE("light reaches a floor through a cut-out sheet by light sampling: (1 -
     // Light sampling through the holes keeps the noise of the open floor: found by BSDF sampling
     // alone (the small lamp subtends ~0.04 sr) the sheet's relative spread would be several times larger.
     CHECK(sheet.stderr_ / sheet.mean <= 1.5 * open.stderr_ / open.mean + 0.002);
+  }
+}
+
+TEST_CASE("sky light through a cut-out sheet at the last bounce: (1 - alpha) of the open floor", "[thin_sheet][render]") {
+  // The previous test's small lamp gives BSDF sampling almost no MIS weight; a uniform sky gives it
+  // most of it (cos θ/π against 1/4π). A floor (reflectance 0.5) under a sheet of α = 0.25 that is
+  // black where solid and spans ±100 m at 0.5 m (it hides all but 3e-5 of the cosine-weighted sky)
+  // must show 0.75 of the open floor's 0.5 at max_depth 1 and 2: the BSDF-sampled ray that meets a
+  // hole after the last bounce must still go through, or the sky's BSDF share (~80 %) is lost.
+  auto scene_json = [](bool with_sheet, int max_depth) {
+    json objects = {{{"name", "floor"},
+                     {"shape", {{"type", "quad"}, {"corner", {-100, 0, 100}}, {"edge1", {200, 0, 0}}, {"edge2", {0, 0, -200}}}},
+                     {"material", {{"type", "diffuse"}, {"reflectance", 0.5}}}}};
+    if (with_sheet)
+      objects.push_back({{"name", "sheet"},
+                         {"shape", {{"type", "quad"}, {"corner", {-100, 0.5, -100}}, {"edge1", {200, 0, 0}}, {"edge2", {0, 0, 200}}}},
+                         {"material", {{"type", "thin_sheet"}, {"alpha", 0.25},
+                                       {"material", {{"type", "diffuse"}, {"reflectance", 0.0}}}}}});
+    return json{{"film", {{"resolution", {24, 24}}}},
+                {"integrator", {{"type", "path"}, {"max_depth", max_depth}}},
+                {"camera", {{"type", "pinhole"}, {"fov", 10}, {"look_at", {{"eye", {0, 0.3, 1.5}}, {"target", {0, 0, 0}}}}}},
+                {"lights", {{{"type", "environment"}, {"radiance", {1, 1, 1}}}}},
+                {"objects", objects}};
+  };
+  for (int max_depth : {1, 2}) {
+    PixelMean open = centre_mean(render_scene(*scene_from(scene_json(false, max_depth)), 64), 6);
+    PixelMean sheet = centre_mean(render_scene(*scene_from(scene_json(true, max_depth)), 64), 6);
+    INFO("max_depth " << max_depth << ": open " << open.mean << " ± " << open.stderr_ << ", sheet " << sheet.mean << " ± "
+                      << sheet.stderr_);
+    CHECK(std::abs(open.mean - 0.5) <= 4 * open.stderr_ + 0.003);  // the furnace value R · L
+    CHECK(std::abs(sheet.mean - 0.375) <= 4 * sheet.stderr_ + 0.003);
   }
 }
