@@ -1,6 +1,136 @@
 #include "renderer/motion.h"
 
+#include <array>
+#include <cmath>
+
 namespace sweep {
+namespace {
+
+// A keyframe transform split as M = T · R · S (translation, rotation, stretch: the polar
+// decomposition of the linear part), so that keyframes interpolate by parts as pbrt's
+// AnimatedTransform does: T and S linearly, R by quaternion slerp. Lerping the matrices instead
+// shrinks a turning object, to cos(θ/2) of its size halfway through a turn by θ.
+struct TransformParts {
+  std::array<double, 3> t;
+  std::array<double, 4> q;  // unit quaternion (w, x, y, z)
+  std::array<double, 9> s;  // row-major; carries the sign when M mirrors
+  bool mirrored = false;
+};
+
+using Mat3 = std::array<double, 9>;
+
+Mat3 inverse_transpose(const Mat3& a) {
+  // Cofactors over the determinant.
+  Mat3 c = {a[4] * a[8] - a[5] * a[7], a[5] * a[6] - a[3] * a[8], a[3] * a[7] - a[4] * a[6],
+            a[2] * a[7] - a[1] * a[8], a[0] * a[8] - a[2] * a[6], a[1] * a[6] - a[0] * a[7],
+            a[1] * a[5] - a[2] * a[4], a[2] * a[3] - a[0] * a[5], a[0] * a[4] - a[1] * a[3]};
+  double det = a[0] * c[0] + a[1] * c[1] + a[2] * c[2];
+  for (double& v : c) v /= det;
+  return c;
+}
+
+Mat3 multiply(const Mat3& a, const Mat3& b) {
+  Mat3 r{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) r[i * 3 + j] += a[i * 3 + k] * b[k * 3 + j];
+  return r;
+}
+
+std::array<double, 4> quaternion_from(const Mat3& r) {
+  // Shepperd's method: divide by the largest of the four candidate magnitudes.
+  double tr = r[0] + r[4] + r[8];
+  std::array<double, 4> q;
+  if (tr > 0) {
+    double k = 0.5 / std::sqrt(tr + 1);
+    q = {0.25 / k, (r[7] - r[5]) * k, (r[2] - r[6]) * k, (r[3] - r[1]) * k};
+  } else if (r[0] > r[4] && r[0] > r[8]) {
+    double k = 2 * std::sqrt(1 + r[0] - r[4] - r[8]);
+    q = {(r[7] - r[5]) / k, 0.25 * k, (r[1] + r[3]) / k, (r[2] + r[6]) / k};
+  } else if (r[4] > r[8]) {
+    double k = 2 * std::sqrt(1 + r[4] - r[0] - r[8]);
+    q = {(r[2] - r[6]) / k, (r[1] + r[3]) / k, 0.25 * k, (r[5] + r[7]) / k};
+  } else {
+    double k = 2 * std::sqrt(1 + r[8] - r[0] - r[4]);
+    q = {(r[3] - r[1]) / k, (r[2] + r[6]) / k, (r[5] + r[7]) / k, 0.25 * k};
+  }
+  double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (double& v : q) v /= n;
+  return q;
+}
+
+Mat3 rotation_from(const std::array<double, 4>& q) {
+  double w = q[0], x = q[1], y = q[2], z = q[3];
+  return {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
+          2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+          2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
+}
+
+TransformParts decompose(const Affine& m) {
+  TransformParts p;
+  p.t = {m.m[3], m.m[7], m.m[11]};
+  Mat3 a = {m.m[0], m.m[1], m.m[2], m.m[4], m.m[5], m.m[6], m.m[8], m.m[9], m.m[10]};
+  // A mirror has no rotation quaternion: decompose −A (a proper transform in 3D) and give S the sign.
+  p.mirrored = m.determinant3() < 0;
+  if (p.mirrored)
+    for (double& v : a) v = -v;
+  // Polar decomposition by the averaging iteration R ← (R + R^-T) / 2, which converges
+  // quadratically to the rotation factor of a non-singular matrix.
+  Mat3 r = a;
+  for (int it = 0; it < 100; ++it) {
+    Mat3 inv_t = inverse_transpose(r), next;
+    double change = 0;
+    for (int i = 0; i < 9; ++i) {
+      next[i] = 0.5 * (r[i] + inv_t[i]);
+      change = std::max(change, std::abs(next[i] - r[i]));
+    }
+    r = next;
+    if (change < 1e-14) break;
+  }
+  p.q = quaternion_from(r);
+  Mat3 rt = {r[0], r[3], r[6], r[1], r[4], r[7], r[2], r[5], r[8]};
+  p.s = multiply(rt, a);  // S = Rᵀ A
+  if (p.mirrored)
+    for (double& v : p.s) v = -v;
+  return p;
+}
+
+// Angle in degrees of the rotation between two keyframes (the shorter way round).
+double turn_degrees(const TransformParts& a, const TransformParts& b) {
+  double d = std::abs(a.q[0] * b.q[0] + a.q[1] * b.q[1] + a.q[2] * b.q[2] + a.q[3] * b.q[3]);
+  return 2 * std::acos(std::min(1.0, d)) * 180 / kPiD;
+}
+
+Affine interpolate(double f, const Affine& ma, const Affine& mb, const TransformParts& a, const TransformParts& b) {
+  // Through a change of handedness there is no continuous path: fall back to the matrices.
+  if (a.mirrored != b.mirrored) return Affine::lerp(float(f), ma, mb);
+  std::array<double, 4> qb = b.q;
+  double d = a.q[0] * qb[0] + a.q[1] * qb[1] + a.q[2] * qb[2] + a.q[3] * qb[3];
+  if (d < 0) {  // q and −q are the same rotation: take the shorter arc
+    for (double& v : qb) v = -v;
+    d = -d;
+  }
+  std::array<double, 4> q;
+  if (d > 0.9999995) {  // nearly equal: normalised lerp avoids dividing by sin θ ≈ 0
+    for (int i = 0; i < 4; ++i) q[i] = (1 - f) * a.q[i] + f * qb[i];
+  } else {
+    double th = std::acos(d), wa = std::sin((1 - f) * th) / std::sin(th), wb = std::sin(f * th) / std::sin(th);
+    for (int i = 0; i < 4; ++i) q[i] = wa * a.q[i] + wb * qb[i];
+  }
+  double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (double& v : q) v /= n;
+  Mat3 s;
+  for (int i = 0; i < 9; ++i) s[i] = (1 - f) * a.s[i] + f * b.s[i];
+  Mat3 lin = multiply(rotation_from(q), s);
+  Affine r;
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col < 3; ++col) r.m[row * 4 + col] = float(lin[row * 3 + col]);
+    r.m[row * 4 + 3] = float((1 - f) * a.t[row] + f * b.t[row]);
+  }
+  return r;
+}
+
+}  // namespace
 
 Affine Motion::at(float t) const {
   if (steps_.size() == 1) return steps_[0];
@@ -96,15 +226,22 @@ Motion parse_motion(Params& o, float T) {
       xfs.push_back(parse_transform(k.get_json("transform"), k, "transform") * base);
       k.check_unused();
     }
-    // Resample to 4 steps per keyframe interval (at least 2), piecewise linear, held at the ends.
-    int n = std::max(2, 4 * int(times.size() - 1) + 1);
+    // Resample to Embree's equally spaced time steps: at least 4 per keyframe interval, and dense
+    // enough that no step turns by more than 2° (Embree lerps the matrices between steps, which
+    // shrinks a turning object by at most 1 − cos 1° = 1.5e-4), within Embree's 129 steps.
+    std::vector<TransformParts> parts;
+    for (auto& x : xfs) parts.push_back(decompose(x));
+    double needed = 4.0 * double(times.size() - 1);
+    for (size_t j = 0; j + 1 < times.size(); ++j)
+      needed = std::max(needed, std::ceil(turn_degrees(parts[j], parts[j + 1]) / 2 * T / (times[j + 1] - times[j])));
+    int n = int(std::clamp(needed, 1.0, 128.0)) + 1;
     std::vector<Affine> steps;
     for (int i = 0; i < n; ++i) {
       float t = -T / 2 + T * float(i) / float(n - 1);
       size_t j = std::upper_bound(times.begin(), times.end(), t) - times.begin();
       if (j == 0) steps.push_back(xfs.front());
       else if (j == times.size()) steps.push_back(xfs.back());
-      else steps.push_back(Affine::lerp((t - times[j - 1]) / (times[j] - times[j - 1]), xfs[j - 1], xfs[j]));
+      else steps.push_back(interpolate((t - times[j - 1]) / (times[j] - times[j - 1]), xfs[j - 1], xfs[j], parts[j - 1], parts[j]));
     }
     out = Motion(steps);
   } else {

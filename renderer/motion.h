@@ -31,7 +31,9 @@ class Motion {
 //   {"velocity": [vx,vy,vz]}  constant linear velocity (units/s), the object at "transform" at the
 //                             exposure centre t = 0;
 //   {"keyframes": [{"time": t, "transform": [...]}, ...]}  times in seconds relative to the exposure
-//                             centre, sorted; resampled to equally spaced Embree time steps.
+//                             centre, sorted; interpolated by parts (translation and stretch
+//                             linearly, rotation by slerp) and resampled to equally spaced Embree
+//                             time steps at most 2° of turn apart.
 // `exposure` is the shutter time T in seconds (the exposure is [-T/2, T/2]).
 Affine parse_transform(const json& list, Params& owner, const std::string& key);
 Motion parse_motion(Params& object, float exposure);

@@ -87,3 +87,30 @@ TEST_CASE("keyframed motion matches the same motion given as a velocity", "[moti
   // Same geometry at every time and the same samples: equal up to float rounding of the matrices.
   CHECK(diff < 1e-3);
 }
+
+TEST_CASE("keyframed rotations turn rigidly: no shrinking between keyframes", "[motion]") {
+  // Two keyframes a quarter turn apart about y, at shutter open and close, plus a scale of 2 and a
+  // translation that must interpolate alongside. Lerping the matrices would shrink the object to
+  // cos 45° = 0.71 of its size at mid-exposure; by parts (translation, slerp, stretch) it stays a
+  // scaled rotation, within Embree's piecewise-linear steps (≤ 2° apart: 1 − cos 1° = 1.5e-4).
+  json kf = {{"keyframes",
+              {{{"time", -0.5}, {"transform", {{{"scale", {2}}}, {{"translate", {1, 0, 0}}}}}},
+               {{"time", 0.5}, {"transform", {{{"scale", {2}}}, {{"rotate", {90, 0, 1, 0}}}, {{"translate", {0, 1, 0}}}}}}}}};
+  auto s = scene_from(square_scene(kf));
+  const Motion& m = s->object(0).motion;
+  CHECK(m.steps().size() >= 46);  // 90° in steps of at most 2°
+  for (float t : {0.f, 0.1f, 0.25f, 0.5f, 0.77f, 1.f}) {
+    Affine a = m.at(t);
+    Vec3 c0{a.m[0], a.m[4], a.m[8]}, c1{a.m[1], a.m[5], a.m[9]}, c2{a.m[2], a.m[6], a.m[10]};
+    INFO("t = " << t << ": column lengths " << length(c0) << " " << length(c1) << " " << length(c2));
+    CHECK(std::abs(length(c0) - 2) < 2 * 2e-4);
+    CHECK(std::abs(length(c1) - 2) < 2 * 2e-4);
+    CHECK(std::abs(length(c2) - 2) < 2 * 2e-4);
+    CHECK(std::abs(dot(c0, c2)) < 4 * 2e-4);
+    float angle = std::atan2(a.m[2], a.m[0]) * 180 / kPi;  // R_y(θ): m[2] = sin θ, m[0] = cos θ
+    CHECK(angle == Approx(90 * t).margin(0.05));
+    Vec3 tr{a.m[3], a.m[7], a.m[11]};
+    CHECK(tr.x == Approx(1 - t).margin(1e-5));
+    CHECK(tr.y == Approx(t).margin(1e-5));
+  }
+}
