@@ -93,8 +93,7 @@ std::vector<float> transmittance(const Image& img, const std::string& file) {
 
 BokehRegistry::Registration reg("image", [](Params& p) {
   std::string file = p.get_file("file");
-  Image img = read_image(file);
-  if (img.width < 1 || img.height < 1 || img.nchannels() < 1) p.fail("file", "empty image " + file);
+  Image img = read_scene_image(p, "file");
   auto tau = transmittance(img, file);
   return std::make_unique<ImageBokeh>(file, img.width, img.height, std::move(tau));
 });

@@ -8,6 +8,11 @@
 // ρS/2) and "frequency_curves" (|OTF|² against |f| up to 0.5 cycles/px at three (s, m) points).
 // Units: paper units (un-normalised kernel, see camera/otf.h); "over_bound" columns divide by
 // 2A³T/(3SM|f|²).
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -75,7 +80,7 @@ nlohmann::json dft_comparison(const Setup& st, const FocusSweepOtf& otf, const s
     p.A = st.A; p.w = st.w; p.T = st.T; p.s = s;
     p.m = {float(m * ex), float(m * ey)};
     double extent = 0.5 * st.A * (std::abs(st.w) * st.T / 2 + std::abs(s)) + std::abs(m) * st.T / 2;
-    p.width = p.height = std::min(2049, 2 * int(std::ceil(extent)) + 9);
+    p.width = p.height = int(std::min(2049.0, 2 * std::ceil(extent) + 9));  // in double: a huge A must not overflow
     Image img = render_psf(p);
     double fx = st.f * ex, fy = st.f * ey;
     double dft = std::norm(pixel_psf_transform(img, fx, fy));
@@ -163,15 +168,37 @@ void write_text(const std::string& path, const std::string& text) {
   out.commit();
 }
 
+// An output's folder must exist before anything is computed or written.
+void check_folder(const std::string& path, const std::string& flag) {
+  if (path.empty()) return;
+  std::filesystem::path p(path);
+  std::error_code ec;
+  if (!std::filesystem::is_directory(p.has_parent_path() ? p.parent_path() : std::filesystem::path("."), ec))
+    throw InputError(flag + " " + path + ": output folder does not exist");
+}
+
+// Runs scripts/plot_mtf.py with an argument vector (no shell: any character in a path is safe)
+// into a temporary PNG that is renamed only when the script succeeds.
 void plot(const std::string& json_text, const std::string& png, bool is_table1) {
   std::string script = std::string(SWEEP_SOURCE_DIR) + "/scripts/plot_mtf.py";
   auto tmp = std::filesystem::temp_directory_path() / ("sweep_mtf_" + std::to_string(::getpid()) + ".json");
   write_text(tmp.string(), json_text);
-  std::string cmd = "/usr/bin/python3 '" + script + "' " + (is_table1 ? "--table1 " : "") + "'" + tmp.string() +
-                    "' '" + png + "'";
-  int rc = std::system(cmd.c_str());
+  AtomicOutput out(png);
+  std::vector<std::string> args = {"/usr/bin/python3", script};
+  if (is_table1) args.push_back("--table1");
+  args.push_back(tmp.string());
+  args.push_back(out.temp_path());
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid;
+  int status = 0;
+  int rc = posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
+  if (rc == 0 && waitpid(pid, &status, 0) < 0) rc = errno;
   std::filesystem::remove(tmp);
-  if (rc != 0) throw std::runtime_error("plotting failed: " + cmd);
+  if (rc != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("plotting failed: /usr/bin/python3 " + script + " (exit status " + std::to_string(status) + ")");
+  out.commit();
 }
 
 CommandRegistration reg("mtf", "Focus-sweep squared MTFs and the paper's figures of merit (Table 1)", [](CLI::App& app) {
@@ -194,6 +221,9 @@ CommandRegistration reg("mtf", "Focus-sweep squared MTFs and the paper's figures
   app.add_option("--csv", o->csv, "Write CSV here");
   app.add_option("--plot", o->plot, "Draw a PNG here (calls /usr/bin/python3 scripts/plot_mtf.py)");
   return [o]() {
+    check_folder(o->out, "-o");
+    check_folder(o->csv, "--csv");
+    check_folder(o->plot, "--plot");
     std::string text, csv;
     if (o->table1) {
       double A = parse_finite("--A", o->A), w = parse_finite("--w", o->w), T = parse_finite("--T", o->T),
@@ -224,10 +254,10 @@ CommandRegistration reg("mtf", "Focus-sweep squared MTFs and the paper's figures
         std::printf("%s: HF preservation %.2f %% of the bound, invariance %.2f %%\n", o->bokeh.c_str(),
                     j["measured"]["hf_preservation_percent"].get<double>(), j["measured"]["invariance_percent"].get<double>());
     }
+    if (!o->plot.empty()) plot(text, o->plot, o->table1);  // first: the step that can fail
     if (o->json_out) std::cout << text << std::endl;
     if (!o->out.empty()) write_text(o->out, text + "\n");
     if (!o->csv.empty()) write_text(o->csv, csv);
-    if (!o->plot.empty()) plot(text, o->plot, o->table1);
     return kExitOk;
   };
 });

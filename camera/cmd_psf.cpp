@@ -32,7 +32,10 @@ void fill_from_scene(const Opts& o, PsfParams& p) {
   p.A = cam["paper"]["A"].get<double>();
   p.w = cam["paper"]["w"].get<double>();
   p.T = cam["paper"]["T"].get<double>();
-  json bj = cam["bokeh"];
+  // The bokeh as the scene file (after --set) gives it, not as the camera describes it: describe()
+  // adds derived keys (efficiency, clip radius, image size) and an already-resolved file path.
+  const json& rc = scene->resolved["camera"];
+  json bj = rc.contains("bokeh") ? rc["bokeh"] : json{{"type", "disc"}};
   Params bp(bj, o.scene, "camera.bokeh");
   p.bokeh = make_bokeh(bp);
   p.bokeh_spec = bj.dump();

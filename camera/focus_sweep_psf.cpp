@@ -146,6 +146,10 @@ std::vector<TimeStep> psf_time_steps(const PsfParams& p) {
     // radius (at least 1/16 px) for small ones, whose sharp cores dominate the fine detail.
     double done = 0;
     while (done < len) {
+      // A huge A·w, |m| or T (or a T so large that a step no longer advances `done`) would make
+      // this loop run out of memory or never end: refuse it like an out-of-range flag.
+      if (steps.size() > 10000000)
+        throw InputError("psf: the exposure needs more than 10^7 automatic time steps (A, w, m or T too large)");
       double rho = 0.5 * p.A * std::abs(p.w * (from + dir * done) - p.s);
       double px = std::clamp(rho / 16, 1.0 / 16, PsfParams::kAutoStepPixels);
       double dt = std::min(px / rate, len - done);

@@ -37,6 +37,9 @@ CommandRegistration reg("metrics", "PSNR and SSIM of an image against a referenc
     if (res.width != ref.width || res.height != ref.height)
       throw InputError(o->result + ": size " + std::to_string(res.width) + "x" + std::to_string(res.height) +
                        " differs from the reference's " + std::to_string(ref.width) + "x" + std::to_string(ref.height));
+    if (o->crop > std::min(ref.width, ref.height) / 2)
+      throw InputError("--crop: " + std::to_string(o->crop) + " px leaves nothing of a " + std::to_string(ref.width) + "x" +
+                       std::to_string(ref.height) + " image");
     const int w = ref.width - 2 * o->crop, h = ref.height - 2 * o->crop;
     if (w < 11 || h < 11) throw InputError("--crop: " + std::to_string(o->crop) + " px leaves less than the 11x11 SSIM window");
     std::vector<Plane> a, b;

@@ -36,7 +36,9 @@ void add_noise(Image& img, const NoiseParams& p) {
    for (size_t i = r.begin(); i != r.end(); ++i) {
     PcgBits bits{Pcg32(hash_combine(seed_hash, uint64_t(i)), uint64_t(i))};
     double v = img.data[i];
-    if (p.poisson_photons) {
+    // A non-finite pixel stays as it is; above 1e15 photons Poisson noise (relative 3e-8) is below
+    // float precision, and std::poisson_distribution of an infinite mean is undefined.
+    if (p.poisson_photons && std::isfinite(v) && std::max(0.0, v) * *p.poisson_photons <= 1e15) {
       double lambda = std::max(0.0, v) * *p.poisson_photons;
       std::poisson_distribution<long long> poisson(lambda > 0 ? lambda : 1.0);
       v = lambda > 0 ? double(poisson(bits)) / *p.poisson_photons : 0.0;

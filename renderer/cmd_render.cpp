@@ -31,8 +31,25 @@ void check_output_path(const std::string& out) {
   if (p.extension() != ".exr") throw InputError(out + ": output must be an .exr file");
 }
 
+// The preview is checked with the EXR, before the render, so that a bad --preview cannot fail
+// after the EXR is written.
+void check_preview(const Opts& o) {
+  if (!std::isfinite(o.preview_exposure) || std::abs(o.preview_exposure) > 64)
+    throw InputError("--preview-exposure: expected a finite number of stops in [-64, 64]");
+  if (o.no_preview || o.preview.empty()) return;
+  namespace fs = std::filesystem;
+  fs::path p(o.preview);
+  fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError("--preview " + o.preview + ": preview folder does not exist");
+  std::string ext = p.extension().string();
+  for (auto& c : ext) c = char(std::tolower((unsigned char)c));
+  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg") throw InputError("--preview " + o.preview + ": preview must be a .png (or .jpg) file");
+}
+
 int run(const Opts& o) {
   check_output_path(o.output);
+  check_preview(o);
   auto scene = load_scene(o.scene, o.sets);
   RenderOptions ro;
   ro.spp = o.spp;
@@ -58,7 +75,13 @@ int run(const Opts& o) {
   std::string preview;
   if (!o.no_preview && scene->integrator->has_beauty()) {
     preview = o.preview.empty() ? std::filesystem::path(o.output).replace_extension(".png").string() : o.preview;
-    write_png_preview(preview, r.image, o.preview_exposure);
+    try {
+      write_png_preview(preview, r.image, o.preview_exposure);
+    } catch (...) {
+      std::error_code ec;
+      std::filesystem::remove(o.output, ec);  // no half of the output pair left behind
+      throw;
+    }
   }
   if (!o.quiet) {
     std::printf("wrote %s%s%s: %dx%d, %d spp, %.2fs (%.0f camera samples/s, %.0f rays/s)\n", o.output.c_str(),

@@ -22,6 +22,7 @@
 #include <OpenEXR/ImfStringAttribute.h>
 
 #include "renderer/error.h"
+#include "renderer/params.h"
 
 namespace sweep {
 namespace fs = std::filesystem;
@@ -199,7 +200,25 @@ Image read_image(const std::string& path) {
   if (has_exr_extension(path)) return read_exr(path);
   Image img;
   std::string err;
-  if (!oiio().read(path.c_str(), &img, &err)) throw InputError(path + ": cannot read image: " + err);
+  if (!oiio().read(path.c_str(), &img, &err)) {
+    for (auto& c : err) if (c == '\n' || c == '\r') c = ' ';  // OpenImageIO's messages can span lines
+    while (!err.empty() && err.back() == ' ') err.pop_back();
+    throw InputError(path + ": cannot read image: " + err);
+  }
+  return img;
+}
+
+Image read_scene_image(Params& p, const std::string& key) {
+  std::string file = p.get_file(key);
+  Image img;
+  try {
+    img = read_image(file);
+  } catch (const std::exception& e) {  // InputError or a codec's own exception: name scene and key
+    std::string msg = e.what();
+    for (auto& c : msg) if (c == '\n' || c == '\r') c = ' ';
+    p.fail(key, msg);
+  }
+  if (img.width < 1 || img.height < 1 || img.nchannels() < 1) p.fail(key, file + ": empty image");
   return img;
 }
 

@@ -35,6 +35,10 @@ enum class PixelType { Float, Half };
 // Reads any format OIIO knows (EXR, PNG, JPEG, ...); 8-bit formats are converted to [0,1] floats
 // with no colour transform. Throws InputError naming the file on failure.
 Image read_image(const std::string& path);
+class Params;
+// The image a scene names at `key` (resolved against the scene's folder): every failure, a
+// missing, corrupt or empty file, is an InputError naming the scene file and the JSON path.
+Image read_scene_image(Params& p, const std::string& key);
 // EXR with the image's channels and metadata, ZIP compression.
 void write_exr(const std::string& path, const Image& img, PixelType type = PixelType::Float);
 // 8-bit sRGB PNG preview of an RGB image: multiplied by 2^exposure, then the sRGB transfer curve,

@@ -230,8 +230,7 @@ std::unique_ptr<Light> make_environment_light(Params& p, float radius) {
   if (type == "environment") {
     l = std::make_unique<UniformEnvironment>(parse_spectrum(p, "radiance", SpectrumKind::Illuminant), radius);
   } else {
-    std::string file = p.get_file("file");
-    Image img = read_image(file);
+    Image img = read_scene_image(p, "file");
     l = std::make_unique<ImageEnvironment>(img, p.get_float("scale", 1.0, Range::non_negative()), radius);
   }
   p.check_unused();

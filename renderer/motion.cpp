@@ -178,6 +178,7 @@ Affine parse_transform(const json& list, Params& owner, const std::string& key) 
     if (!it.value().is_array()) fail(i, "expected an array of numbers");
     for (auto& x : it.value()) {
       if (!x.is_number()) fail(i, "expected an array of numbers");
+      if (!fits_float(x.get<double>())) fail(i, "numbers must be finite and fit a float (magnitude 1.2e-38 to 3.4e38, or 0)");
       v.push_back(x.get<double>());
     }
     Affine s;

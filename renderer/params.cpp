@@ -60,6 +60,27 @@ double Params::get_number(const std::string& key, std::optional<double> fallback
   return d;
 }
 
+bool fits_float(double d) {
+  double a = std::abs(d);
+  return a <= double(std::numeric_limits<float>::max()) && (a == 0 || a >= double(std::numeric_limits<float>::min()));
+}
+
+float Params::get_float(const std::string& key, std::optional<double> fallback, Range r) {
+  double d = get_number(key, fallback, r);
+  if (!fits_float(d)) {
+    std::ostringstream o;
+    o << "value " << d << " does not fit a float (magnitude 1.2e-38 to 3.4e38, or 0)";
+    fail(key, o.str());
+  }
+  float f = float(d);
+  if (!r.contains(double(f))) {  // rounding to float can cross an open bound
+    std::ostringstream o;
+    o << "value " << d << " out of range as a float: must be " << r.describe();
+    fail(key, o.str());
+  }
+  return f;
+}
+
 int Params::get_int(const std::string& key, std::optional<int> fallback, Range r) {
   if (!has(key)) {
     if (fallback) return *fallback;
@@ -114,6 +135,7 @@ std::vector<double> Params::get_numbers(const std::string& key, size_t min_count
     if (!v[i].is_number()) fail(key + "[" + std::to_string(i) + "]", "expected a number, got " + type_of(v[i]));
     double d = v[i].get<double>();
     if (!std::isfinite(d)) fail(key + "[" + std::to_string(i) + "]", "expected a finite number");
+    if (!fits_float(d)) fail(key + "[" + std::to_string(i) + "]", "does not fit a float (magnitude 1.2e-38 to 3.4e38, or 0)");
     out.push_back(d);
   }
   if (out.size() < min_count) fail(key, "expected at least " + std::to_string(min_count) + " numbers");

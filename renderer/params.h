@@ -26,11 +26,15 @@ struct Range {
   static Range non_negative() { return {0, std::numeric_limits<double>::infinity(), false, false}; }
   static Range unit() { return {0, 1, false, false}; }
   static Range at_least(double v) { return {v, std::numeric_limits<double>::infinity(), false, false}; }
+  static Range between(double lo, double hi) { return {lo, hi, false, false}; }
   bool contains(double v) const {
     return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
   }
   std::string describe() const;
 };
+
+// A finite double that converts to a finite float without flushing a non-zero value to zero.
+bool fits_float(double d);
 
 class Params {
  public:
@@ -45,9 +49,9 @@ class Params {
 
   bool has(const std::string& key) const;
   double get_number(const std::string& key, std::optional<double> fallback = {}, Range r = {});
-  float get_float(const std::string& key, std::optional<double> fallback = {}, Range r = {}) {
-    return float(get_number(key, fallback, r));
-  }
+  // As get_number, and the value must survive the conversion to float: 1e39 would become inf
+  // and 1e-50 zero, past a range check done on the double.
+  float get_float(const std::string& key, std::optional<double> fallback = {}, Range r = {});
   int get_int(const std::string& key, std::optional<int> fallback = {}, Range r = {});
   bool get_bool(const std::string& key, std::optional<bool> fallback = {});
   std::string get_string(const std::string& key, std::optional<std::string> fallback = {});

@@ -32,6 +32,9 @@ FilmSettings parse_film(Params& p) {
     if (r.size() != 2 || r[0] < 1 || r[1] < 1 || r[0] != std::floor(r[0]) || r[1] != std::floor(r[1]) ||
         r[0] > 65536 || r[1] > 65536)
       p.fail("resolution", "expected [width, height], positive integers up to 65536");
+    // 2^28 pixels (16384², 3 GB of RGB floats before AOVs): beyond that the allocation, not the
+    // render, is what fails.
+    if (r[0] * r[1] > double(1 << 28)) p.fail("resolution", "at most 2^28 pixels (16384 x 16384)");
     f.width = int(r[0]);
     f.height = int(r[1]);
   }

@@ -90,7 +90,7 @@ struct Disc final : Shape {
 ShapePtr make_shape(Params& p);
 // A rectangle from a corner and two edge vectors (two triangles, normal = normalize(e1 × e2)).
 std::shared_ptr<TriangleMesh> make_quad(Vec3 corner, Vec3 e1, Vec3 e2);
-std::shared_ptr<TriangleMesh> load_obj(const std::string& path, const std::string& where);
+std::shared_ptr<TriangleMesh> load_obj(const std::string& path, const Params& where);
 
 // Ray/sphere intersection in float with Haines et al.'s (Ray Tracing Gems ch. 7) stable form.
 // Returns the nearest t in (tmin, tmax) or nullopt.

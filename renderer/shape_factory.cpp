@@ -10,7 +10,9 @@
 
 namespace sweep {
 
-std::shared_ptr<TriangleMesh> load_obj(const std::string& path, const std::string& where) {
+// Errors name the scene file and the JSON path of "file" (p.fail), then the OBJ and its problem.
+std::shared_ptr<TriangleMesh> load_obj(const std::string& path, const Params& p) {
+  auto fail = [&](const std::string& msg) { p.fail("file", path + ": " + msg); };
   tinyobj::ObjReader reader;
   tinyobj::ObjReaderConfig cfg;
   cfg.triangulate = true;
@@ -18,15 +20,24 @@ std::shared_ptr<TriangleMesh> load_obj(const std::string& path, const std::strin
     std::string msg = reader.Error();
     while (!msg.empty() && (msg.back() == '\n' || msg.back() == '\r')) msg.pop_back();
     for (auto& c : msg) if (c == '\n') c = ' ';
-    throw InputError(where + ": cannot read OBJ " + path + ": " + msg);
+    fail("cannot read OBJ: " + msg);
   }
   const auto& attrib = reader.GetAttrib();
+  for (float v : attrib.vertices)
+    if (!std::isfinite(v)) fail("a vertex coordinate is not finite");
+  // tinyobjloader only warns about indices past the end of a list: check every one here.
+  const size_t n_v = attrib.vertices.size() / 3, n_n = attrib.normals.size() / 3, n_t = attrib.texcoords.size() / 2;
   auto mesh = std::make_shared<TriangleMesh>();
   // OBJ indexes positions, normals and uvs separately; emit one vertex per distinct corner.
   bool has_n = !attrib.normals.empty(), has_uv = !attrib.texcoords.empty();
   for (const auto& shape : reader.GetShapes()) {
     for (const auto& idx : shape.mesh.indices) {
-      if (idx.vertex_index < 0) throw InputError(where + ": " + path + ": face without a vertex index");
+      if (idx.vertex_index < 0) fail("face without a vertex index");
+      if (size_t(idx.vertex_index) >= n_v) fail("face refers to vertex " + std::to_string(idx.vertex_index + 1) + " of " + std::to_string(n_v));
+      if (idx.normal_index >= 0 && size_t(idx.normal_index) >= n_n)
+        fail("face refers to normal " + std::to_string(idx.normal_index + 1) + " of " + std::to_string(n_n));
+      if (idx.texcoord_index >= 0 && size_t(idx.texcoord_index) >= n_t)
+        fail("face refers to texture coordinate " + std::to_string(idx.texcoord_index + 1) + " of " + std::to_string(n_t));
       mesh->positions.push_back({attrib.vertices[3 * idx.vertex_index], attrib.vertices[3 * idx.vertex_index + 1],
                                  attrib.vertices[3 * idx.vertex_index + 2]});
       if (has_n) {
@@ -43,7 +54,7 @@ std::shared_ptr<TriangleMesh> load_obj(const std::string& path, const std::strin
       mesh->indices.push_back(uint32_t(mesh->indices.size()));
     }
   }
-  if (mesh->indices.empty()) throw InputError(where + ": " + path + ": OBJ has no triangles");
+  if (mesh->indices.empty()) fail("OBJ has no triangles");
   return mesh;
 }
 
@@ -68,7 +79,7 @@ ShapePtr make_shape(Params& p) {
     if (length(cross(e1, e2)) == 0) p.fail("edge2", "edges are parallel or zero: the quad has no area");
     out = make_quad(c, e1, e2);
   } else if (type == "obj") {
-    out = load_obj(p.get_file("file"), p.path_of("file"));
+    out = load_obj(p.get_file("file"), p);
   } else {
     auto m = std::make_shared<TriangleMesh>();
     auto pos = p.get_numbers("positions", 9);

@@ -56,7 +56,9 @@ SpectrumPtr parse_spectrum(Params& owner, const std::string& key, SpectrumKind k
     s = from_rgb(c);
   } else if (p.has("blackbody")) {
     if (kind == SpectrumKind::Albedo) p.fail("blackbody", "a reflectance cannot be a blackbody");
-    s = make_blackbody(p.get_float("blackbody", {}, Range::positive()), p.get_float("scale", 1.0, Range::non_negative()));
+    // Below ~100 K Planck's law is all but zero over 360-830 nm and its luminance normalisation
+    // overflows; above 1e6 K the visible spectrum no longer changes shape.
+    s = make_blackbody(p.get_float("blackbody", {}, Range::between(100, 1e6)), p.get_float("scale", 1.0, Range::non_negative()));
   } else if (p.has("d65")) {
     if (kind == SpectrumKind::Albedo) p.fail("d65", "a reflectance cannot be an illuminant");
     s = make_d65(p.get_float("d65", {}, Range::non_negative()));
@@ -67,6 +69,8 @@ SpectrumPtr parse_spectrum(Params& owner, const std::string& key, SpectrumKind k
     for (auto& q : pts) {
       if (!q.is_array() || q.size() != 2 || !q[0].is_number() || !q[1].is_number())
         p.fail("spectrum", "expected [nm, value] pairs");
+      if (!fits_float(q[0].get<double>()) || !fits_float(q[1].get<double>()))
+        p.fail("spectrum", "[nm, value] pairs must be finite and fit a float");
       if (!nm.empty() && q[0].get<float>() <= nm.back()) p.fail("spectrum", "wavelengths must increase");
       nm.push_back(q[0].get<float>());
       val.push_back(q[1].get<float>());

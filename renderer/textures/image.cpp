@@ -100,8 +100,7 @@ TextureRegistry::Registration reg("image", [](Params& p, SpectrumKind kind) -> s
   bool srgb = p.get_enum("encoding", {"srgb", "linear"}, linear_default ? "linear" : "srgb") == "srgb";
   std::string wrap = p.get_enum("wrap", {"repeat", "clamp", "mirror"}, "repeat");
   float scale = p.get_float("scale", 1.0, Range::non_negative());
-  Image img = read_image(file);
-  if (img.width <= 0 || img.height <= 0) p.fail("file", "empty image");
+  Image img = read_scene_image(p, "file");
   Wrap w = wrap == "clamp" ? Wrap::Clamp : wrap == "mirror" ? Wrap::Mirror : Wrap::Repeat;
   return std::make_unique<ImageTexture>(img, srgb, w, scale, kind);
 });

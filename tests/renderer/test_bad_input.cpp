@@ -66,6 +66,15 @@ TEST_CASE("malformed scenes and flags: one-line error, exit code 2, no output", 
       {"NaN through --set", "", "--set camera.fov=nan", "camera.fov: expected a number"},
       {"--set into a missing array element", "", "--set objects[7].name=x", "objects.7"},
       {"negative spp", "", "--spp -3", "--spp"},
+      {"radius that underflows a float", replace(g, "\"radius\": 0.5", "\"radius\": 1e-50"), "", "objects[0].shape.radius: value 1e-50 does not fit a float"},
+      {"radius that overflows a float", replace(g, "\"radius\": 0.5", "\"radius\": 1e39"), "", "objects[0].shape.radius: value 1e+39 does not fit a float"},
+      {"vector entry that overflows a float", replace(g, "\"center\": [0, 0, -2]", "\"center\": [0, 1e39, -2]"), "", "objects[0].shape.center[1]"},
+      {"transform that overflows a float", replace(g, "\"material\": \"grey\"}", "\"material\": \"grey\", \"transform\": [{\"translate\": [1e39, 0, 0]}]}"), "", "objects[0].transform[0]"},
+      {"blackbody too cold to emit visible light", replace(g, "\"radiance\": [5, 5, 5]", "\"radiance\": {\"blackbody\": 10}"), "", "objects[1].emission.radiance.blackbody"},
+      {"film too large to allocate", replace(g, "[8, 8]", "[20000, 20000]"), "", "film.resolution: at most 2^28 pixels"},
+      {"preview into a missing folder", "", "--preview /nonexistent/p.png", "--preview"},
+      {"preview that is not an image", "", "--preview p.txt", "--preview"},
+      {"NaN preview exposure", "", "--preview-exposure nan", "--preview-exposure"},
       {"missing scene file", "MISSING", "", "cannot open scene file"},
   };
   for (const auto& c : cases) {
@@ -78,10 +87,45 @@ TEST_CASE("malformed scenes and flags: one-line error, exit code 2, no output", 
     CHECK(r.err.find(c.expect) != std::string::npos);
     // One line: the message and its newline.
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
-    if (c.args.find("--spp") == std::string::npos && c.scene != "MISSING") CHECK(r.err.find("scene.json") != std::string::npos);
+    // Scene errors name the scene file; flag errors (expect starts with "--") name the flag.
+    if (c.expect.rfind("--", 0) != 0 && c.scene != "MISSING") CHECK(r.err.find("scene.json") != std::string::npos);
     // Nothing written, not even a temporary.
     int files = 0;
     for (auto& e : std::filesystem::directory_iterator(dir)) files += e.path().filename() != "scene.json";
+    CHECK(files == 0);
+  }
+}
+
+TEST_CASE("broken files a scene refers to: one-line error naming the scene and the JSON path, exit 2, no output", "[badinput][cli]") {
+  // Files that exist but cannot be used: tinyobjloader only warns about face indices past the
+  // vertex list (reading them would overrun), and an image codec's error can span lines.
+  struct FileCase {
+    const char* what;
+    std::string file, content, scene_from, scene_to, expect;
+  };
+  const std::string ball = "{\"type\": \"sphere\", \"center\": [0, 0, -2], \"radius\": 0.5}";
+  const std::vector<FileCase> cases = {
+      {"OBJ face past the vertex list", "m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", ball,
+       "{\"type\": \"obj\", \"file\": \"m.obj\"}", "objects[0].shape.file: "},
+      {"OBJ normal index past the list", "m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//4\n", ball,
+       "{\"type\": \"obj\", \"file\": \"m.obj\"}", "objects[0].shape.file: "},
+      {"corrupt environment map", "sky.png", "this is not a PNG", "\"objects\"",
+       "\"lights\": [{\"type\": \"environment_map\", \"file\": \"sky.png\"}], \"objects\"", "lights[0].file: "},
+      {"corrupt texture", "t.png", "\x89PNG garbage", "\"reflectance\": [0.5, 0.5, 0.5]",
+       "\"reflectance\": {\"texture\": {\"type\": \"image\", \"file\": \"t.png\"}}", "materials.grey.reflectance"},
+  };
+  for (const auto& c : cases) {
+    std::string dir = temp_dir("badfile");
+    std::ofstream(dir + "/" + c.file) << c.content;
+    std::ofstream(dir + "/scene.json") << replace(kGood, c.scene_from, c.scene_to);
+    auto r = run_sweep("render " + dir + "/scene.json -o " + dir + "/out.exr --quiet");
+    INFO(c.what << ": exit " << r.exit_code << ", stderr: " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("scene.json") != std::string::npos);
+    CHECK(r.err.find(c.expect) != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    int files = 0;
+    for (auto& e : std::filesystem::directory_iterator(dir)) files += e.path().filename() != "scene.json" && e.path().filename() != c.file;
     CHECK(files == 0);
   }
 }
