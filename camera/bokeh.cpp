@@ -26,6 +26,7 @@ std::unique_ptr<Bokeh> make_bokeh_from_spec(const std::string& spec) {
     else if (type == "polygon") {
       double v = number();
       if (v != std::floor(v)) throw InputError("--bokeh " + spec + ": the blade count must be an integer");
+      if (v < 3 || v > 1e6) throw InputError("--bokeh " + spec + ": the blade count must be in [3, 10^6]");
       j["blades"] = int(v);
     } else if (type == "image") j["file"] = arg;
     else throw InputError("--bokeh " + spec + ": bokeh \"" + type + "\" takes no parameter");

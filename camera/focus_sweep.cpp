@@ -7,7 +7,10 @@
 //   focus:  thin_lens: "focus_distance" (m, default 1)
 //           focus_sweep: "focus_near" + "focus_far" (m; the sweep runs from far at -T/2 to near at
 //           +T/2, "focus_far" may be "infinity"), or "focus_distance" + "sensor_travel" (m, the sensor
-//           moves away from the lens by that much over the exposure, centred on focus_distance)
+//           moves away from the lens by that much over the exposure, its travel centred on the
+//           sensor distance that focuses focus_distance; the diopter centre D_c, the mean of the
+//           end diopters, is then slightly off 1/focus_distance, e.g. 0.9925 D for 1 m, 50 mm and
+//           2 mm of travel, and s is measured from D_c)
 //   "sweep": "diopter_linear" (default: 1/z_f(t) = D_c + δ·t) | "sensor_linear" (v(t) = v_c + ν·t)
 //   "magnification": "compensated" (default: pixel = normalised coordinate × v_ref/p, no breathing)
 //                  | "physical" (pixel = sensor coordinate / p: the image breathes by v(t)/v_ref, and
@@ -144,7 +147,9 @@ class SweptThinLens final : public Camera {
     }
     if (g_.pixel_pitch > 0) j["pixel_pitch"] = g_.pixel_pitch;
     double A_ = A(), w = delta_;
-    j["paper"] = {{"A", A_}, {"w", w}, {"S", w * T_}, {"T", T_}, {"M_disc", A_ * w / std::sqrt(3.0)}, {"M_bowl", A_ * w}};
+    // S is the diopter span actually swept: δ·T for the diopter-linear law, and under the
+    // sensor-linear law (where δ is the rate at t = 0) slightly more.
+    j["paper"] = {{"A", A_}, {"w", w}, {"S", diopters_at(T_ / 2) - diopters_at(-T_ / 2)}, {"T", T_}, {"M_disc", A_ * w / std::sqrt(3.0)}, {"M_bowl", A_ * w}};
     return j;
   }
 
@@ -155,7 +160,13 @@ class SweptThinLens final : public Camera {
     // Image motion of the chief ray, in raster pixels per second (y down).
     double mx = (vc.x * z - pc.x * vc.z) / (z * z) / k_ref_, my = -(vc.y * z - pc.y * vc.z) / (z * z) / k_ref_;
     json j = {{"s", s}, {"m", {mx, my}}, {"speed", std::hypot(mx, my)}};
-    if (delta_ != 0) j["in_focus_time"] = s / delta_;
+    if (delta_ != 0) {
+      // When the focus passes the point: s/δ for the diopter-linear law; under the sensor-linear
+      // law, when the sensor reaches the point's image distance (if it has a real image).
+      if (law_ != SweepLaw::SensorLinear) j["in_focus_time"] = s / delta_;
+      else if (1 / g_.focal_length > 1 / z)
+        j["in_focus_time"] = (1 / (1 / g_.focal_length - 1 / z) - 0.5 * (v_near_ + v_far_)) * T_ / (v_near_ - v_far_);
+    }
     if (vc.z != 0) j["depth_velocity"] = vc.z;  // the paper's model assumes in-plane motion only
     return j;
   }

@@ -115,6 +115,20 @@ TEST_CASE("sensor_linear sweeps between the same focus ends, nearly diopter-line
   // A point at the far end is sharp at t = -T/2 in both laws.
   const double k_ref = 1e-5 / c["sensor_distance_ref"].get<double>();
   CHECK(blur_radius_px(*s, {100.f, 100.f}, 0.f, 1.0, k_ref) < 0.01);
+  // The dictionary's S is the diopter span swept (2 D − 1 D), and in_focus_time is when the
+  // sensor reaches a point's image distance: the sweep's ends at ∓T/2, and 1.5 D not at 0 (the
+  // sensor's midpoint focuses 1/(1/f − v_c) ≠ 1.5 D) but at (v(1.5 D) − v_c)/ν.
+  CHECK(c["paper"]["S"].get<double>() == Approx(1).epsilon(1e-9));
+  Affine c2w = s->camera->world_to_camera().inverse();
+  auto in_focus = [&](double z) {
+    return s->camera->describe_point(c2w.point({0, 0, float(z)}), {0, 0, 0})["in_focus_time"].get<double>();
+  };
+  auto v = [&](double d) { return 1 / (1 / f - d); };
+  double vc = 0.5 * (v(2.0) + v(1.0)), nu = v(2.0) - v(1.0);  // T = 1 s
+  CHECK(in_focus(1.0) == Approx(-0.5).margin(1e-5));
+  CHECK(in_focus(0.5) == Approx(0.5).margin(1e-5));
+  CHECK(in_focus(1 / 1.5) == Approx((v(1.5) - vc) / nu).margin(1e-5));
+  CHECK(std::abs(in_focus(1 / 1.5)) > 1e-3);  // the laws differ there, by more than the tolerance
 }
 
 TEST_CASE("physical magnification breathes by v(t)/v_ref; compensated does not", "[focus_sweep]") {
