@@ -35,8 +35,8 @@ class ImageBokeh final : public Bokeh {
   std::string name() const override { return "image"; }
   BokehSample sample(Vec2 u) const override {
     float pdf;
-    Vec2 q = dist_.sample(u, &pdf);
-    int i = std::min(int(q.x * w_), w_ - 1), j = std::min(int(q.y * h_), h_ - 1);
+    int i, j;  // the cell the distribution chose (not recomputed from q, which can round over)
+    Vec2 q = dist_.sample(u, &pdf, &i, &j);
     double fx = std::clamp(double(q.x) * w_ - i, 0.0, 1.0), fy = std::clamp(double(q.y) * h_ - j, 0.0, 1.0);
     double xa = x0(i), xb = x0(i + 1), ya = y0(j), yb = y0(j + 1);
     double full = (xb - xa) * (yb - ya);

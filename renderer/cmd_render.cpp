@@ -99,7 +99,7 @@ CommandRegistration reg("render", "Render a scene file to EXR (and a PNG preview
   app.add_option("-o,--output", o->output, "Output EXR")->required();
   app.add_option("--spp", o->spp, "Samples per pixel (overrides the scene)")->check(CLI::Range(1, 1 << 30));
   app.add_option("--seed", o->seed, "Sampler seed (overrides the scene)")->check(CLI::Range(0LL, 1LL << 62));
-  app.add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1 << 30));
+  app.add_option("--threads", o->threads, "Worker threads (0 or absent: all cores)")->check(CLI::Range(0, 1 << 30));
   app.add_option("--set", o->sets, "Override a scene value by its JSON path, e.g. camera.fov=30")->take_all();
   app.add_flag("--quiet", o->quiet, "No progress or summary output");
   app.add_option("--preview", o->preview, "PNG preview path (default: OUT.png)");

@@ -129,12 +129,14 @@ Distribution2D::Distribution2D(std::span<const float> f, int nu, int nv) {
   marginal_ = Distribution1D(marg);
 }
 
-Vec2 Distribution2D::sample(Vec2 u, float* pdf) const {
+Vec2 Distribution2D::sample(Vec2 u, float* pdf, int* cell_u, int* cell_v) const {
   float p0, p1;
-  int v;
+  int v, c;
   float y = marginal_.sample_continuous(u.y, &p0, &v);
-  float x = conditional_[v].sample_continuous(u.x, &p1);
+  float x = conditional_[v].sample_continuous(u.x, &p1, &c);
   if (pdf) *pdf = p0 * p1;
+  if (cell_u) *cell_u = c;
+  if (cell_v) *cell_v = v;
   return {x, y};
 }
 

@@ -53,7 +53,9 @@ class Distribution2D {
  public:
   Distribution2D() = default;
   Distribution2D(std::span<const float> f, int nu, int nv);
-  Vec2 sample(Vec2 u, float* pdf) const;
+  // The cell (column, row) the sample was drawn in, if asked: recomputing it from the float point
+  // can round into a neighbour.
+  Vec2 sample(Vec2 u, float* pdf, int* cell_u = nullptr, int* cell_v = nullptr) const;
   float pdf(Vec2 p) const;
   double integral() const { return marginal_.integral(); }
 
