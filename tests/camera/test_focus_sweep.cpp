@@ -170,3 +170,37 @@ TEST_CASE("physical magnification breathes by v(t)/v_ref; compensated does not",
     CHECK(smear == Approx(predicted).margin(0.03));
   }
 }
+
+TEST_CASE("camera ray weights carry the bokeh's efficiency and the physical irradiance falloff", "[focus_sweep]") {
+  // A ray's weight scales the light it brings to the film: the bokeh's efficiency η (the share of
+  // the full disc's light its aperture passes: disc and bowl 1, clipped bowl α − α²/4, regular
+  // N-gon (N/2)·sin(2π/N)/π) and, for physical magnification, the (v_ref/v(t))² by which
+  // irradiance falls as the sensor moves away. In the point scene (f = 50 mm, D_c = 1.5 D,
+  // w = 1 D/s, T = 1 s) v(t) = 1/(20 − 1.5 − t) m, so the factor is ((18.5 − t)/18.5)².
+  struct Case {
+    json bokeh;
+    double eta;
+  };
+  const std::vector<Case> cases = {{{{"type", "disc"}}, 1.0},
+                                   {{{"type", "bowl"}}, 1.0},
+                                   {{{"type", "clipped_bowl"}, {"alpha", 0.5}}, 0.5 - 0.25 / 4},
+                                   {{{"type", "polygon"}, {"blades", 6}}, 3 * std::sin(2 * kPiD / 6) / kPiD}};
+  for (const auto& c : cases)
+    for (std::string mag : {"compensated", "physical"}) {
+      json j = point_scene();
+      j["camera"]["bokeh"] = c.bokeh;
+      j["camera"]["magnification"] = mag;
+      auto s = scene_from(j);
+      Pcg32 rng(3);
+      for (double t : {-0.5, 0.0, 0.5}) {
+        double expected = c.eta * (mag == "physical" ? sqr((18.5 - t) / 18.5) : 1.0);
+        for (int i = 0; i < 64; ++i) {
+          auto cr = s->camera->generate_ray({{rng.next_float() * 201, rng.next_float() * 201},
+                                             {rng.next_float(), rng.next_float()}, float(t + 0.5)});
+          REQUIRE(cr);
+          INFO(c.bokeh.dump() << ", " << mag << ", t = " << t);
+          CHECK(cr->weight == Approx(expected).epsilon(1e-5));
+        }
+      }
+    }
+}

@@ -33,7 +33,9 @@ json scene_for(const Setup& c) {
   j["camera"]["sensor_width"] = 1e-5 * kSize;
   j["camera"].erase("f_number");
   j["camera"]["aperture_diameter"] = c.A * kPitchOverV;  // A = D / k_ref
-  j["camera"]["bokeh"] = {{"type", c.bokeh}};
+  // "image:FILE" as the CLI spells it; every other bokeh by its type name.
+  if (c.bokeh.rfind("image:", 0) == 0) j["camera"]["bokeh"] = {{"type", "image"}, {"file", c.bokeh.substr(6)}};
+  else j["camera"]["bokeh"] = {{"type", c.bokeh}};
   j["objects"][0]["shape"]["radius"] = c.source_radius;
   j["objects"][0]["placement"] = {{"s", c.s}, {"m", {c.m.x, c.m.y}}};
   return j;
@@ -88,17 +90,24 @@ struct Comparison {
   double l1, expected_noise;
 };
 
-Comparison compare(const Setup& c, int spp, const std::vector<double>& ref) {
+// The rendered image as the fraction q of each pixel's samples that hit the emitter (emitted
+// luminance 1, colour space xyz: G holds Y), and their sum.
+std::vector<double> rendered_fraction(const Setup& c, int spp, double* sum) {
   auto scene = scene_from(scene_for(c));
   Image img = render_scene(*scene, spp);
-  // With emitted luminance 1 a pixel's Y is the fraction q of its samples that hit the emitter.
   std::vector<double> q(kSize * kSize);
-  double sq = 0, sr = 0;
+  *sum = 0;
   for (int y = 0; y < kSize; ++y)
     for (int x = 0; x < kSize; ++x) {
-      q[y * kSize + x] = img.at(x, y, img.channel_index("G"));  // colour space xyz: G holds Y
-      sq += q[y * kSize + x];
+      q[y * kSize + x] = img.at(x, y, img.channel_index("G"));
+      *sum += q[y * kSize + x];
     }
+  return q;
+}
+
+Comparison compare(const Setup& c, int spp, const std::vector<double>& ref) {
+  double sq, sr = 0;
+  std::vector<double> q = rendered_fraction(c, spp, &sq);
   double l1 = 0, noise = 0;
   for (size_t i = 0; i < q.size(); ++i) {
     l1 += std::abs(q[i] / sq - ref[i]);
@@ -203,4 +212,39 @@ TEST_CASE("Fig. 5: a vertically moving point's PSF has matching horizontal and v
   CHECK(rendered[1] < rendered[0]);
   CHECK(rendered[0] == Approx(exact[0]).margin(0.05));
   CHECK(rendered[1] == Approx(exact[1]).margin(0.05));
+}
+
+TEST_CASE("an L-shaped image bokeh renders with the analytic PSF's orientation, not its point reflection", "[focus_sweep][psf_render]") {
+  // Radial bokehs cannot show a flipped lens or a mirrored mask. An L-shaped mask at s = S/2 (the
+  // focus never reaches the point, so every instant contributes the bokeh in one orientation) gives
+  // an asymmetric PSF: the render must match it, and be farther than the tolerance from its
+  // reflection through the centre and from its mirror images in x and in y (a lost lens-y flip).
+  std::string dir = temp_dir("l_bokeh");
+  Image mask(16, 16, {"Y"});
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) mask.at(x, y, 0) = (x < 5 || y >= 11) ? 1.f : 0.f;
+  write_exr(dir + "/L.exr", mask);
+  Setup c{"image:" + dir + "/L.exr", kA, kS / 2, {0, 0}, kR};
+  const int spp = 2048;
+  auto ref = analytic(c);
+  double sq;
+  std::vector<double> q = rendered_fraction(c, spp, &sq);
+  double l1 = 0, l1_reflected = 0, l1_mirror_x = 0, l1_mirror_y = 0, noise = 0;
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) {
+      size_t i = size_t(y) * kSize + x, r = size_t(kSize - 1 - y) * kSize + (kSize - 1 - x);
+      l1 += std::abs(q[i] / sq - ref[i]);
+      l1_reflected += std::abs(q[i] / sq - ref[r]);
+      l1_mirror_x += std::abs(q[i] / sq - ref[size_t(y) * kSize + (kSize - 1 - x)]);
+      l1_mirror_y += std::abs(q[i] / sq - ref[size_t(kSize - 1 - y) * kSize + x]);
+      double qi = ref[i] * sq;
+      noise += std::sqrt(2 / kPiD) * std::sqrt(std::max(0.0, qi * (1 - qi)) / spp);
+    }
+  double tol = 1.25 * noise / sq + 0.01;  // as in check_case
+  WARN("L bokeh: L1 " << l1 << ", against the point reflection " << l1_reflected << ", the x mirror " << l1_mirror_x
+                      << ", the y mirror " << l1_mirror_y << ", tolerance " << tol);
+  CHECK(l1 < tol);
+  CHECK(l1_reflected > 2 * tol);
+  CHECK(l1_mirror_x > 2 * tol);
+  CHECK(l1_mirror_y > 2 * tol);
 }
