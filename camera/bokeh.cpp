@@ -1,9 +1,7 @@
 #include "camera/bokeh.h"
 
+#include "camera/cli_numbers.h"
 #include "renderer/plugin.h"
-
-#include <cmath>
-#include <cstdlib>
 
 namespace sweep {
 
@@ -16,19 +14,10 @@ std::unique_ptr<Bokeh> make_bokeh_from_spec(const std::string& spec) {
   json j = {{"type", type}};
   if (colon != std::string::npos) {
     std::string arg = spec.substr(colon + 1);
-    auto number = [&]() {
-      char* end = nullptr;
-      double v = std::strtod(arg.c_str(), &end);
-      if (arg.empty() || *end != '\0' || !std::isfinite(v)) throw InputError("--bokeh " + spec + ": cannot parse the parameter \"" + arg + "\"");
-      return v;
-    };
-    if (type == "clipped_bowl") j["alpha"] = number();
-    else if (type == "polygon") {
-      double v = number();
-      if (v != std::floor(v)) throw InputError("--bokeh " + spec + ": the blade count must be an integer");
-      if (v < 3 || v > 1e6) throw InputError("--bokeh " + spec + ": the blade count must be in [3, 10^6]");
-      j["blades"] = int(v);
-    } else if (type == "image") j["file"] = arg;
+    // Strict whole-text parsing (camera/cli_numbers.h); the plugin checks the ranges.
+    if (type == "clipped_bowl") j["alpha"] = parse_finite("--bokeh " + type + ":", arg);
+    else if (type == "polygon") j["blades"] = parse_int("--bokeh " + type + ":", arg);
+    else if (type == "image") j["file"] = arg;
     else throw InputError("--bokeh " + spec + ": bokeh \"" + type + "\" takes no parameter");
   }
   Params p(j, "", "--bokeh");

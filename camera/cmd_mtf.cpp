@@ -8,11 +8,8 @@
 // ρS/2) and "frequency_curves" (|OTF|² against |f| up to 0.5 cycles/px at three (s, m) points).
 // Units: paper units (un-normalised kernel, see camera/otf.h); "over_bound" columns divide by
 // 2A³T/(3SM|f|²).
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -25,6 +22,7 @@
 #include "renderer/command.h"
 #include "renderer/error.h"
 #include "renderer/image_io.h"
+#include "renderer/process.h"
 
 namespace sweep {
 namespace {
@@ -168,17 +166,7 @@ void write_text(const std::string& path, const std::string& text) {
   out.commit();
 }
 
-// An output's folder must exist before anything is computed or written.
-void check_folder(const std::string& path, const std::string& flag) {
-  if (path.empty()) return;
-  std::filesystem::path p(path);
-  std::error_code ec;
-  if (!std::filesystem::is_directory(p.has_parent_path() ? p.parent_path() : std::filesystem::path("."), ec))
-    throw InputError(flag + " " + path + ": output folder does not exist");
-}
-
-// Runs scripts/plot_mtf.py with an argument vector (no shell: any character in a path is safe)
-// into a temporary PNG that is renamed only when the script succeeds.
+// Runs scripts/plot_mtf.py (renderer/process.h: no shell) into a temporary PNG that is renamed only when the script succeeds.
 void plot(const std::string& json_text, const std::string& png, bool is_table1) {
   std::string script = std::string(SWEEP_SOURCE_DIR) + "/scripts/plot_mtf.py";
   auto tmp = std::filesystem::temp_directory_path() / ("sweep_mtf_" + std::to_string(::getpid()) + ".json");
@@ -188,16 +176,9 @@ void plot(const std::string& json_text, const std::string& png, bool is_table1) 
   if (is_table1) args.push_back("--table1");
   args.push_back(tmp.string());
   args.push_back(out.temp_path());
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid;
-  int status = 0;
-  int rc = posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
-  if (rc == 0 && waitpid(pid, &status, 0) < 0) rc = errno;
+  bool ok = run_process(args);
   std::filesystem::remove(tmp);
-  if (rc != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error("plotting failed: /usr/bin/python3 " + script + " (exit status " + std::to_string(status) + ")");
+  if (!ok) throw std::runtime_error("plotting failed: /usr/bin/python3 " + script);
   out.commit();
 }
 
@@ -221,9 +202,9 @@ CommandRegistration reg("mtf", "Focus-sweep squared MTFs and the paper's figures
   app.add_option("--csv", o->csv, "Write CSV here");
   app.add_option("--plot", o->plot, "Draw a PNG here (calls /usr/bin/python3 scripts/plot_mtf.py)");
   return [o]() {
-    check_folder(o->out, "-o");
-    check_folder(o->csv, "--csv");
-    check_folder(o->plot, "--plot");
+    require_output_directory(o->out, "-o");
+    require_output_directory(o->csv, "--csv");
+    require_output_directory(o->plot, "--plot");
     std::string text, csv;
     if (o->table1) {
       double A = parse_finite("--A", o->A), w = parse_finite("--w", o->w), T = parse_finite("--T", o->T),

@@ -54,6 +54,13 @@ class PathIntegrator final : public Integrator {
     Vec3 prev_p = ray.o;
     const float time = ray.time;
     int bounces = 0, pass_throughs = 0;  // scattering vertices so far; cut-out holes crossed
+    // Through a cut-out's hole: the ray goes straight on from just beyond the surface, and the MIS
+    // state (specular, prev_pdf, prev_p) stays that of the last scattering vertex. False once a
+    // path has crossed too many.
+    auto pass_on = [&](const SurfaceHit& h) {
+      ray = Ray{offset_ray_origin(h.p, h.ng, ray.d), ray.d, std::numeric_limits<float>::infinity(), time};
+      return ++pass_throughs <= kMaxPassThroughs;
+    };
     for (int depth = 0;; ++depth) {
       SurfaceHit hit;
       ++stats.rays;
@@ -92,9 +99,8 @@ class PathIntegrator final : public Integrator {
         // No scattering left, but a cut-out's holes still pass the ray on (the last vertex's shadow
         // ray crossed them, and MIS counts on this path for the rest of the light behind them).
         float pass = mat.may_pass_through() ? mat.pass_through(tc, w) : 0.f;
-        if (pass == 0 || ++pass_throughs > kMaxPassThroughs) break;
+        if (pass == 0 || !pass_on(hit)) break;
         beta *= pass;
-        ray = Ray{offset_ray_origin(hit.p, hit.ng, ray.d), ray.d, std::numeric_limits<float>::infinity(), time};
         continue;
       }
 
@@ -139,12 +145,9 @@ class PathIntegrator final : public Integrator {
       Vec2 ub = sampler.get_2d();
       auto bs = mat.sample(tc, wo, uc, ub, w);
       if (!bs || bs->pdf == 0 || bs->f.is_black()) break;
-      if (bs->pass_through) {
-        // Straight on from just beyond the surface; specular, prev_pdf and prev_p stay those of
-        // the last scattering vertex, whose light sample the shadow ray already took through here.
-        if (++pass_throughs > kMaxPassThroughs) break;
+      if (bs->pass_through) {  // the last vertex's shadow ray already crossed this hole
+        if (!pass_on(hit)) break;
         beta *= bs->f * (std::abs(bs->wi.z) / bs->pdf);
-        ray = Ray{offset_ray_origin(hit.p, hit.ng, ray.d), ray.d, std::numeric_limits<float>::infinity(), time};
         continue;
       }
       ++bounces;

@@ -17,6 +17,7 @@
 #include "post/deconvolve.h"
 #include "post/fft.h"
 #include "renderer/bench.h"
+#include "renderer/process.h"
 #include "renderer/sampler.h"
 
 namespace sweep::post {
@@ -108,10 +109,9 @@ nlohmann::json run(const BenchOptions& bo) {
   write_raw((dir / "image.raw").string(), img.data);  // B, G, R interleaved: numpy sees (h, w, 3)
   write_raw((dir / "psf.raw").string(), psf.px);
   { std::ofstream((dir / "wiener.py").string()) << kNumpyScript; }
-  std::string cmd = "/usr/bin/python3 '" + (dir / "wiener.py").string() + "' '" + dir.string() + "' " + std::to_string(n) + " " +
-                    std::to_string(n) + " " + std::to_string(psf.width) + " " + std::to_string(psf.height) + " " +
-                    std::to_string(kNsr) + " " + std::to_string(kRepeats) + " > '" + (dir / "out.json").string() + "'";
-  if (std::system(cmd.c_str()) == 0) {
+  if (run_process({"/usr/bin/python3", (dir / "wiener.py").string(), dir.string(), std::to_string(n), std::to_string(n),
+                   std::to_string(psf.width), std::to_string(psf.height), std::to_string(kNsr), std::to_string(kRepeats)},
+                  (dir / "out.json").string())) {
     nlohmann::json py = nlohmann::json::parse(std::ifstream((dir / "out.json").string()));
     std::vector<float> theirs(img.data.size());
     std::ifstream((dir / "numpy.raw").string(), std::ios::binary)

@@ -43,12 +43,5 @@ double require_finite_positive(double v, const std::string& flag) {
   return v;
 }
 
-void require_output_directory(const std::string& path, const std::string& flag) {
-  fs::path p(path);
-  fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (path.empty() || !fs::is_directory(dir, ec))
-    throw InputError(flag + ": cannot write \"" + path + "\": directory does not exist");
-}
 
 }  // namespace sweep::post

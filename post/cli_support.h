@@ -14,7 +14,6 @@ Image read_input_image(const std::string& path);
 double require_finite_nonnegative(double v, const std::string& flag);
 double require_finite_positive(double v, const std::string& flag);
 
-// The output must be writable where it is asked for: its directory must exist.
-void require_output_directory(const std::string& path, const std::string& flag);
+// (Output folders: sweep::require_output_directory in renderer/image_io.h.)
 
 }  // namespace sweep::post

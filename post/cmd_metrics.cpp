@@ -37,6 +37,7 @@ CommandRegistration reg("metrics", "PSNR and SSIM of an image against a referenc
     if (res.width != ref.width || res.height != ref.height)
       throw InputError(o->result + ": size " + std::to_string(res.width) + "x" + std::to_string(res.height) +
                        " differs from the reference's " + std::to_string(ref.width) + "x" + std::to_string(ref.height));
+    // First, so that 2·crop below cannot overflow an int and slip past the window check.
     if (o->crop > std::min(ref.width, ref.height) / 2)
       throw InputError("--crop: " + std::to_string(o->crop) + " px leaves nothing of a " + std::to_string(ref.width) + "x" +
                        std::to_string(ref.height) + " image");

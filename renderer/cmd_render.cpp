@@ -23,12 +23,8 @@ struct Opts {
 };
 
 void check_output_path(const std::string& out) {
-  namespace fs = std::filesystem;
-  fs::path p(out);
-  fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw InputError(out + ": output folder does not exist");
-  if (p.extension() != ".exr") throw InputError(out + ": output must be an .exr file");
+  require_output_directory(out, "--output");
+  if (std::filesystem::path(out).extension() != ".exr") throw InputError(out + ": output must be an .exr file");
 }
 
 // The preview is checked with the EXR, before the render, so that a bad --preview cannot fail
@@ -37,12 +33,8 @@ void check_preview(const Opts& o) {
   if (!std::isfinite(o.preview_exposure) || std::abs(o.preview_exposure) > 64)
     throw InputError("--preview-exposure: expected a finite number of stops in [-64, 64]");
   if (o.no_preview || o.preview.empty()) return;
-  namespace fs = std::filesystem;
-  fs::path p(o.preview);
-  fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw InputError("--preview " + o.preview + ": preview folder does not exist");
-  std::string ext = p.extension().string();
+  require_output_directory(o.preview, "--preview");
+  std::string ext = std::filesystem::path(o.preview).extension().string();
   for (auto& c : ext) c = char(std::tolower((unsigned char)c));
   if (ext != ".png" && ext != ".jpg" && ext != ".jpeg") throw InputError("--preview " + o.preview + ": preview must be a .png (or .jpg) file");
 }

@@ -43,6 +43,14 @@ void Image::set_plane(int c, const std::vector<float>& p) {
   for (size_t i = 0; i < p.size(); ++i) data[i * channels.size() + c] = p[i];
 }
 
+void require_output_directory(const std::string& path, const std::string& flag) {
+  if (path.empty()) return;
+  fs::path p(path);
+  std::error_code ec;
+  if (!fs::is_directory(p.has_parent_path() ? p.parent_path() : fs::path("."), ec))
+    throw InputError(flag + ": cannot write \"" + path + "\": directory does not exist");
+}
+
 AtomicOutput::AtomicOutput(std::string final_path) : final_(std::move(final_path)) {
   static std::atomic<int> counter{0};
   fs::path f(final_);

@@ -47,6 +47,10 @@ void write_png_preview(const std::string& path, const Image& rgb, float exposure
 
 // A temporary path beside `final_path` (same extension, so the format is chosen the same way).
 // commit() renames it onto the final path; destruction without commit removes the temporary.
+// An output must be writable where it is asked for: its folder must exist. Checked by every
+// command before it computes anything. An empty path (an optional output not asked for) passes.
+void require_output_directory(const std::string& path, const std::string& flag);
+
 class AtomicOutput {
  public:
   explicit AtomicOutput(std::string final_path);

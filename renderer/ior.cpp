@@ -9,7 +9,7 @@
 namespace sweep {
 namespace {
 
-class SellmeierSpectrum final : public Spectrum {
+class SellmeierSpectrum final : public SpectrumAt<SellmeierSpectrum> {
  public:
   SellmeierSpectrum(std::array<double, 3> B, std::array<double, 3> C) : B_(B), C_(C) {}
   float value(float lambda_nm) const override {
@@ -24,7 +24,7 @@ class SellmeierSpectrum final : public Spectrum {
   std::array<double, 3> B_, C_;
 };
 
-class CauchySpectrum final : public Spectrum {
+class CauchySpectrum final : public SpectrumAt<CauchySpectrum> {
  public:
   CauchySpectrum(double A, double B) : A_(A), B_(B) {}
   float value(float lambda_nm) const override { return float(A_ + B_ / sqr(lambda_nm * 1e-3)); }
@@ -35,7 +35,7 @@ class CauchySpectrum final : public Spectrum {
 };
 
 // Piecewise linear, held constant beyond the table's ends (measured tables rarely span 360-830 nm).
-class ClampedTable final : public Spectrum {
+class ClampedTable final : public SpectrumAt<ClampedTable> {
  public:
   ClampedTable(std::vector<float> nm, std::vector<float> v) : nm_(std::move(nm)), v_(std::move(v)) {}
   float value(float l) const override {

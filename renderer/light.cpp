@@ -181,14 +181,20 @@ class ImageEnvironment final : public Light {
   }
   std::optional<LightSample> sample(Vec3, float, Vec2 u, const SampledWavelengths& w) const override {
     float pdf_uv;
-    Vec2 uv = dist_.sample(u, &pdf_uv);
+    int cx, cy;
+    Vec2 uv = dist_.sample(u, &pdf_uv, &cx, &cy);
     float theta = uv.y * kPi, phi = (uv.x - 0.5f) * 2 * kPi, st = std::sin(theta);
     if (pdf_uv == 0 || st == 0) return std::nullopt;
     Vec3 d{st * std::sin(phi), std::cos(theta), -st * std::cos(phi)};
-    return LightSample{lookup(uv, w), d, std::numeric_limits<float>::infinity(), pdf_uv / (2 * kPi * kPi * st)};
+    // The radiance of the cell the distribution chose (recomputing it from uv can round into a
+    // neighbour whose radiance would not match pdf_uv).
+    return LightSample{radiance(cx, cy, w), d, std::numeric_limits<float>::infinity(), pdf_uv / (2 * kPi * kPi * st)};
   }
   bool is_environment() const override { return true; }
-  SampledSpectrum environment(Vec3 d, const SampledWavelengths& w) const override { return lookup(dir_to_uv(d), w); }
+  SampledSpectrum environment(Vec3 d, const SampledWavelengths& w) const override {
+    Vec2 uv = dir_to_uv(d);
+    return radiance(std::min(int(uv.x * w_), w_ - 1), std::min(int(uv.y * h_), h_ - 1), w);
+  }
   float pdf_environment(Vec3 d) const override {
     Vec2 uv = dir_to_uv(d);
     float st = std::sin(uv.y * kPi);
@@ -206,11 +212,10 @@ class ImageEnvironment final : public Light {
     float phi = std::atan2(d.x, -d.z);
     return {std::clamp(0.5f + phi * kInv2Pi, 0.f, kOneMinusEpsilon), std::clamp(std::acos(std::clamp(d.y, -1.f, 1.f)) * kInvPi, 0.f, kOneMinusEpsilon)};
   }
-  SampledSpectrum lookup(Vec2 uv, const SampledWavelengths& w) const {
-    int x = std::min(int(uv.x * w_), w_ - 1), y = std::min(int(uv.y * h_), h_ - 1);
+  SampledSpectrum radiance(int x, int y, const SampledWavelengths& w) const {
     const Pixel& p = px_[size_t(y) * w_ + x];
-    SampledSpectrum s;
-    for (int i = 0; i < kNumWavelengths; ++i) s[i] = p.scale * p.poly(w.lambda[i]) * d65_->value(w.lambda[i]);
+    SampledSpectrum s = d65_->sample(w);  // one call for the four wavelengths
+    for (int i = 0; i < kNumWavelengths; ++i) s[i] *= p.scale * p.poly(w.lambda[i]);
     return s;
   }
   int w_, h_;

@@ -49,4 +49,9 @@ using MaterialRegistry = Registry<Material, Params&>;
 
 MaterialPtr make_material(Params& p);
 
+struct Ggx;
+// A microfacet lobe's roughness as scene files give it: "roughness" α (isotropic, default
+// `default_roughness`) or "alpha_x" and "alpha_y", never both; every value within `r`.
+Ggx parse_ggx_roughness(Params& p, double default_roughness, Range r);
+
 }  // namespace sweep

@@ -105,7 +105,7 @@ RenderResult render(const Scene& scene, const RenderOptions& opts) {
             // Non-finite samples are dropped but still count in the mean, so they bias towards 0
             // rather than brightening the pixel; their number is reported.
             double inv = 1.0 / res.spp;
-            if (aov_base == 3) {
+            if (integ.has_beauty()) {
               Vec3 rgb = xyz_to_rgb(film.color_space, {float(sum[0] * inv), float(sum[1] * inv), float(sum[2] * inv)});
               res.image.at(x, y, 0) = rgb.x;
               res.image.at(x, y, 1) = rgb.y;
@@ -142,10 +142,10 @@ json render_metadata(const Scene& scene, const RenderResult& r) {
   md["sweep:renderSeconds"] = r.seconds;
   md["sweep:nonfiniteSamples"] = std::to_string(r.nonfinite_samples);
   md["sweep:colorSpace"] = color_space_name(scene.film.color_space);
-  md["sweep:camera"] = scene.camera->describe().dump();
+  json cam = scene.camera->describe();
+  md["sweep:camera"] = cam.dump();
   md["sweep:integrator"] = scene.integrator->describe().dump();
   // The paper's dictionary, as plain attributes for tools that do not parse JSON headers.
-  json cam = scene.camera->describe();
   if (cam.contains("paper"))
     for (auto it = cam["paper"].begin(); it != cam["paper"].end(); ++it) md["sweep:paper." + it.key()] = it.value();
   auto ch = color_space_chromaticities(scene.film.color_space);

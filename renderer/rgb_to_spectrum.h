@@ -12,8 +12,8 @@ struct SigmoidPolynomial {
   float operator()(float lambda) const {
     float t = (lambda - 360.f) * (1.f / 470.f);
     float x = (c0 * t + c1) * t + c2;
-    // Clamped rather than tested for ±inf (the limits 0 and 1): branch-free, so four wavelengths
-    // vectorise, and x² cannot overflow.
+    // Clamped rather than tested for ±inf (the limits 0 and 1), so x² cannot overflow; the
+    // four-wavelength SSE form in renderer/spectrum.cpp clamps the same way.
     x = x < -1e18f ? -1e18f : x;  // (written as selects so they compile to min/max)
     x = x > 1e18f ? 1e18f : x;
     return 0.5f + x / (2 * std::sqrt(1 + x * x));

@@ -204,11 +204,6 @@ float visible_wavelength_pdf(float lambda) {
   return kVisible.norm / (c * c);
 }
 
-float sample_visible_wavelength(float u) {
-  float pdf;
-  return sample_visible(u, &pdf);
-}
-
 SampledWavelengths SampledWavelengths::sample_visible(float u) {
   SampledWavelengths w;
   for (int i = 0; i < kNumWavelengths; ++i) {

@@ -98,9 +98,8 @@ struct SampledWavelengths {
 
 // p(λ) ∝ 1 / cosh²(0.0072 (λ − 538 nm)) on [kLambdaMin, kLambdaMax], normalised there (the density
 // pbrt-v4 samples, after Radziszewski et al. 2009: close to the luminance response, with tails that
-// keep every visible wavelength reachable); 0 outside. Its inverse CDF is sample_visible_wavelength.
+// keep every visible wavelength reachable); 0 outside. SampledWavelengths::sample_visible draws from it.
 float visible_wavelength_pdf(float lambda);
-float sample_visible_wavelength(float u);
 
 // A spectral distribution: reflectance, emission or index of refraction.
 class Spectrum {

@@ -68,14 +68,7 @@ class Conductor final : public Material {
 
 MaterialRegistry::Registration reg("conductor", [](Params& p) -> std::unique_ptr<Material> {
   ConductorIor ior = parse_conductor_ior(p);
-  Ggx ggx{0, 0};
-  if (p.has("alpha_x") || p.has("alpha_y")) {
-    if (p.has("roughness")) p.fail("roughness", "give either roughness or alpha_x and alpha_y");
-    ggx.ax = p.get_float("alpha_x", {}, Range::non_negative());
-    ggx.ay = p.get_float("alpha_y", {}, Range::non_negative());
-  } else {
-    ggx.ax = ggx.ay = p.get_float("roughness", 0.0, Range::non_negative());
-  }
+  Ggx ggx = parse_ggx_roughness(p, 0.0, Range::non_negative());
   // A smooth-but-not-quite lobe in one direction only would divide by zero in D.
   if (!ggx.effectively_smooth()) ggx.ax = std::max(ggx.ax, 1e-3f), ggx.ay = std::max(ggx.ay, 1e-3f);
   return std::make_unique<Conductor>(std::move(ior), ggx);

@@ -93,14 +93,7 @@ class RoughDielectric final : public Material {
 MaterialRegistry::Registration reg("rough_dielectric", [](Params& p) -> std::unique_ptr<Material> {
   DielectricIor ior = parse_dielectric_ior(p);
   if (ior.dispersive) p.fail("rough_dielectric takes a constant ior (use dielectric for dispersion)");
-  Ggx ggx;
-  if (p.has("alpha_x") || p.has("alpha_y")) {
-    if (p.has("roughness")) p.fail("roughness", "give either roughness or alpha_x and alpha_y");
-    ggx.ax = p.get_float("alpha_x", {}, Range::positive());
-    ggx.ay = p.get_float("alpha_y", {}, Range::positive());
-  } else {
-    ggx.ax = ggx.ay = p.get_float("roughness", 0.2, Range::positive());
-  }
+  Ggx ggx = parse_ggx_roughness(p, 0.2, Range::positive());
   // Below 1e-3 the lobe is a delta in all but name and float D overflows; "dielectric" is that case.
   ggx.ax = std::max(ggx.ax, 1e-3f);
   ggx.ay = std::max(ggx.ay, 1e-3f);
