@@ -4,7 +4,8 @@
 Each profile is measured from `sweep psf` with a near-instantaneous exposure (T = 1e-4 s, s = 1:
 a single bokeh of diameter A = 200 px, area-integrated per pixel), scaled to transmittance by the
 bokeh's area and efficiency from the EXR header's parameters: τ(r) = value · π(A/2)² · η. The
-paper's formulas are drawn for reference. Writes fig3_bokeh_profiles.png and .csv into $OUT.
+paper's formulas are drawn dashed on top of the measured per-pixel histograms (pale steps).
+Writes fig3_bokeh_profiles.png and .csv into $OUT.
 """
 import math
 import os
@@ -15,7 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from sweep_common import out_dir, read_exr_y, run_sweep, save_figure
+from sweep_common import COLOURS, LABELS, figure_style, out_dir, read_exr_y, run_sweep, save_figure
 
 A, SIZE = 200.0, 221
 EFFICIENCY = {"disc": 1.0, "bowl": 1.0, "clipped_bowl": 0.4375}
@@ -31,10 +32,13 @@ def analytic(name, r):
 
 
 def main():
+    figure_style()
     out = out_dir()
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig, ax = plt.subplots(figsize=(7.5, 5), layout="constrained")
     rows = []
-    for name, colour in (("disc", "tab:red"), ("bowl", "tab:blue"), ("clipped_bowl", "tab:green")):
+    formula = {"disc": "R(|u|/A) = 1", "bowl": "B_A(u), Eq. 11", "clipped_bowl": "min{½ B_A, R}, Eq. 14"}
+    for name in ("disc", "bowl", "clipped_bowl"):
+        colour = COLOURS[name]
         exr = os.path.join(out, "fig3_%s.exr" % name)
         run_sweep("psf", "--bokeh", name, "--A", A, "--w", 1, "--T", 1e-4, "--s", 1, "--m", "0,0", "--size", SIZE, "-o", exr)
         img = read_exr_y(exr)
@@ -42,16 +46,28 @@ def main():
         row = img[c, c:]
         r = np.arange(len(row)) / (A / 2)
         tau = row * math.pi * (A / 2) ** 2 * EFFICIENCY[name]
-        ax.step(r, tau, where="mid", color=colour, label="%s (sweep psf, pixel areas)" % name)
-        rr = np.linspace(0, 1.1, 1000)
-        ax.plot(rr, analytic(name, rr), ":", color=colour, lw=1)
+        # Measured: pale, wide steps (one per pixel) under the theory line.
+        ax.step(r, tau, where="mid", color=colour, lw=4, alpha=0.3, zorder=2, solid_joinstyle="miter",
+                label="%s: sweep psf (per pixel)" % LABELS[name])
+        # Theory: the closed form, sampled densely, dashed and on top.
+        rr = np.concatenate([np.linspace(0, 1 - 1e-9, 4000), [1 + 1e-9, 1.1]])
+        ax.plot(rr, analytic(name, rr), ls=(0, (4, 2)), color=colour, lw=1.6, zorder=4,
+                label="%s: theory %s" % (LABELS[name], formula[name]))
         rows += [(name, a, b, float(analytic(name, np.array(a)))) for a, b in zip(r, tau)]
         os.remove(exr)
+    ax.axvline(1, color="0.5", lw=0.8, ls=":", zorder=0)
+    ax.annotate("B_A(u) = A / (2√(A² − 4|u|²))\nis singular at the rim |u| = A/2", xy=(0.995, 1.9), xytext=(0.5, 1.9),
+                fontsize=9, va="center",
+                arrowprops=dict(arrowstyle="->", color="0.3"))
+    ax.set_xlim(0, 1.1)
     ax.set_ylim(0, 3)
-    ax.set_xlabel("radius |u| / (A/2)")
-    ax.set_ylabel("transmittance τ (open disc = 1)")
-    ax.set_title("Fig. 3: bokeh profiles (dotted: Eq. 11 / 14; the bowl's rim is singular)")
-    ax.legend(fontsize=8)
+    ax.set_xlabel("radius |u| / (A/2)   (dimensionless; A = %g px)" % A)
+    ax.set_ylabel("transmittance τ (open aperture = 1)")
+    top = ax.secondary_xaxis("top", functions=(lambda v: v * A / 2, lambda v: v / (A / 2)))
+    top.set_xlabel("radius |u| (px)")
+    ax.set_title("Fig. 3: radial profiles of the bokehs (instantaneous PSFs)")
+    ax.grid(alpha=0.25)
+    ax.legend(loc="upper left", fontsize=9)
     save_figure(fig, out, "fig3_bokeh_profiles", ["bokeh", "r_over_R", "tau_measured", "tau_formula"], rows)
 
 

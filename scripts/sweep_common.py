@@ -73,12 +73,29 @@ def out_dir(default=os.path.join("out", "figures")):  # out/ is git-ignored
     return d
 
 
+# Colours shared by the figures, as the paper's: disc red, bowl blue, clipped bowl green.
+COLOURS = {"disc": "tab:red", "bowl": "tab:blue", "clipped_bowl": "tab:green"}
+LABELS = {"disc": "disc", "bowl": "bowl", "clipped_bowl": "clipped bowl (α = ½)"}
+DPI = 110
+
+
+def figure_style():
+    """Font sizes that stay legible at the PNGs' size (DPI 110): 10 pt text, 9 pt legends and ticks."""
+    import matplotlib
+
+    matplotlib.rcParams.update({"font.size": 10, "axes.titlesize": 11, "axes.labelsize": 10,
+                                "figure.titlesize": 12, "legend.fontsize": 9, "xtick.labelsize": 9,
+                                "ytick.labelsize": 9, "legend.framealpha": 0.9})
+
+
 def save_figure(fig, out, name, header, rows):
-    """Writes OUT/NAME.png and OUT/NAME.csv (the plotted numbers, with `header`)."""
+    """Writes OUT/NAME.png and OUT/NAME.csv (the plotted numbers, with `header`). Figures made with
+    layout="constrained" keep it; others are tight-laid out."""
     import csv
 
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, name + ".png"), dpi=110)
+    if fig.get_layout_engine() is None:
+        fig.tight_layout()
+    fig.savefig(os.path.join(out, name + ".png"), dpi=DPI)
     with open(os.path.join(out, name + ".csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(header)
