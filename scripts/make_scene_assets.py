@@ -20,8 +20,9 @@ scenes/fish/ (the paper's Fig. 10 scene: fish swimming in front of an ocean floo
   floor.png        800 x 800 RGB: sand with ripples and grain, pebbles, weed strands. At its depth
                    (s = -0.45, z = 0.952 m) one texel images to one film pixel, so the 800 texel quad
                    covers the 512 px film with 144 px to spare on every side (the bowl's blur at
-                   that depth reaches ~50 px). Detail at 1-10 px, linear mean ~0.35, values kept
-                   within [0.03, 0.92] (no saturated areas).
+                   that depth reaches ~50 px). Detail at 1-10 px (grain, ripples of 13 px
+                   wavelength, caustic lines, pebbles of 2-11 px radius, weed strands 2-6 px wide),
+                   linear mean ~0.33, values softly limited to [0.04, 0.92] (no clipped areas).
   <name>.png       256 x 128 RGB, one per fish: yellow with dark stripes, blue/silver with spots,
                    orange/red with white bands. uv (0,0) is the image's bottom-left corner.
   <name>.obj       the fish outline (a lens-shaped body with a forked tail fin and a dorsal fin),
