@@ -406,18 +406,6 @@ def write_fish_obj(path, name, poly, width_m, facing):
     return len(tris)
 
 
-def inside_polygon(px, py, poly):
-    inside = np.zeros(px.shape, bool)
-    n = len(poly)
-    for i in range(n):
-        x1, y1 = poly[i]
-        x2, y2 = poly[(i + 1) % n]
-        cond = (y1 > py) != (y2 > py)
-        xint = x1 + (py - y1) * (x2 - x1) / (y2 - y1 + 1e-300)
-        inside ^= cond & (px < xint)
-    return inside
-
-
 def fish_texture(rng, kind, poly, upper, lower, tex=FISH_TEX, ss=2):
     """RGB texture in the canonical frame (head right): u = X, v = Y, with supersampling."""
     W, H = tex
@@ -439,8 +427,8 @@ def fish_texture(rng, kind, poly, upper, lower, tex=FISH_TEX, ss=2):
             bot = np.interp(X, lower[:, 0], lower[:, 1])
             rel = np.clip((Y - bot) / np.maximum(top - bot, 1e-3), 0, 1)  # 0 belly .. 1 back
             body = X >= ped_x
-            eye_c = np.array([2 * 0.86, 0.5 + 0.10 * (top.max() - 0.5)])
-            eye_c[1] = np.interp(0.86, upper[:, 0], upper[:, 1]) * 0.45 + np.interp(0.86, lower[:, 0], lower[:, 1]) * 0.55
+            eye_c = np.array([2 * 0.86, np.interp(0.86, upper[:, 0], upper[:, 1]) * 0.45
+                              + np.interp(0.86, lower[:, 0], lower[:, 1]) * 0.55])
             de = np.hypot(x - eye_c[0], y - eye_c[1])
             # Scales: a fine rhombic pattern, ~5 texels period.
             sc = np.cos(2 * np.pi * (x + y) * 24 + scale_jit[0]) * np.cos(2 * np.pi * (x - y) * 24 + scale_jit[1])
@@ -486,7 +474,6 @@ def fish_texture(rng, kind, poly, upper, lower, tex=FISH_TEX, ss=2):
             else:  # red/orange, clownfish-like white bands with black edges
                 base = np.array([0.88, 0.20, 0.02])
                 col = base * (0.8 + 0.2 * (1 - rel[..., None]))
-                col = col * np.array([1.0, 1.0 + 0.5 * 0, 1.0])
                 for cx, hw in ((0.80, 0.045), (0.56, 0.060), (0.36, 0.040)):
                     cxx = 2 * cx + 0.05 * np.sin(np.pi * (y - 0.5) * 2)
                     d = np.abs(x - cxx)
@@ -503,7 +490,7 @@ def fish_texture(rng, kind, poly, upper, lower, tex=FISH_TEX, ss=2):
             d_out, _ = seg_distance(X * 2, Y, np.concatenate([poly, poly[:1]]) * np.array([2, 1]))
             rim = np.clip(1 - d_out / 0.03, 0, 1)
             col = col * (1 - 0.45 * rim[..., None])
-            # Dorsal shading and the eye.
+            # The eye, with a highlight.
             col = np.where((de < 0.048)[..., None], np.array([0.85, 0.85, 0.80]), col)
             col = np.where((de < 0.032)[..., None], np.array([0.02, 0.02, 0.03]), col)
             hl = np.hypot(x - eye_c[0] + 0.010, y - eye_c[1] - 0.010) < 0.009
@@ -588,8 +575,7 @@ def make_chart(rng, n=CHART_TEX, ss=4):
             # Line-pair wedges: period from 10 px (outer end) down to 2 px, between the star and the
             # slanted edges (left and right of the star), lines converging towards the star.
             for sgn in (-1, 1):
-                x0 = 256 + sgn * 112   # outer end at |fx - 256| = 112 + 28 ... inner 112
-                dx = (fx - 256) * sgn - 112  # 0 at the inner end, 48 at the outer end (wider)
+                dx = (fx - 256) * sgn - 112  # 0 at the inner end (by the star), 48 at the outer
                 inw = (dx >= 0) & (dx < 48) & (np.abs(fy - 256) < 40)
                 # period p(dx) = 2 + 8 dx / 48: phase = integral of 1/p along y, lines along x.
                 pr = 2 + 8 * dx / 48
@@ -617,7 +603,6 @@ def make_chart(rng, n=CHART_TEX, ss=4):
     patch = np.zeros((n, n), bool)
     for cx, cy in ((256, 150 - 52), (256, 362 + 52)):
         patch |= (np.abs(fx - cx) < 80) & (np.abs(fy - cy) < 24)
-    patch |= (np.abs(fx - 256) < 96) & (np.abs(fy - 256) < 96) & False
     margin = (fx < -8) | (fx >= 520) | (fy < -8) | (fy >= 520)
     img = np.where(patch | margin, tex, img)
     return np.clip(img, 0.05, 0.95)
