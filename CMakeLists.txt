@@ -73,7 +73,7 @@ add_custom_command(
 
 # --- The core library: every .cpp under the core folders.
 file(GLOB_RECURSE SWEEP_CORE_SOURCES CONFIGURE_DEPENDS
-  renderer/*.cpp camera/*.cpp integrators/*.cpp post/*.cpp)
+  renderer/*.cpp camera/*.cpp integrators/*.cpp post/*.cpp study/*.cpp)
 list(FILTER SWEEP_CORE_SOURCES EXCLUDE REGEX "/renderer/tools/|/renderer/oiio/")
 add_library(sweep_core SHARED ${SWEEP_CORE_SOURCES} ${SPECTRAL_TABLES_CPP} ${EMBEDDED_DATA_CPP})
 add_library(Sweep::core ALIAS sweep_core)
@@ -122,7 +122,7 @@ endforeach()
 install(TARGETS sweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS sweep_core EXPORT SweepTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS sweep_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY renderer camera integrators post DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sweep
+install(DIRECTORY renderer camera integrators post study DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sweep
   FILES_MATCHING PATTERN "*.h" PATTERN "tools" EXCLUDE PATTERN "oiio" EXCLUDE)
 install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sweep/scenes)
 install(DIRECTORY scripts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sweep/scripts USE_SOURCE_PERMISSIONS

@@ -1,8 +1,9 @@
-// `sweep info SCENE.json [--set PATH=VALUE ...]`: what the scene resolves to, as JSON on stdout.
+// `sweep info SCENE.json [--set PATH=VALUE ...]`: what the scene resolves to, as JSON on stdout;
+// on stderr one warning line per object outside the focus sweep's depth or motion range.
 #include <iostream>
 
 #include "cli/command.h"
-#include "renderer/scene.h"
+#include "renderer/api.h"
 
 namespace sweep {
 namespace {
@@ -19,6 +20,7 @@ CommandRegistration reg("info", "Print what a scene resolves to (camera, lights,
   return [o]() {
     auto scene = load_scene(o->scene, o->sets);
     std::cout << describe_scene(*scene).dump(2) << std::endl;
+    for (const std::string& w : sweep_range_warnings(*scene)) std::cerr << "sweep: warning: " << w << "\n";
     return kExitOk;
   };
 });

@@ -14,6 +14,10 @@ double mean_squared_error(const Plane& a, const Plane& b);
 double psnr_from_mse(double mse);
 // Needs planes of at least 11 x 11; throws std::invalid_argument otherwise.
 double ssim(const Plane& a, const Plane& b);
+// The local SSIM values whose mean ssim() is: (W - 10) x (H - 10), entry (x, y) for the window
+// centred on pixel (x + 5, y + 5). A masked SSIM is the mean over the entries whose centre is in
+// the mask.
+Plane ssim_map(const Plane& a, const Plane& b);
 
 // The central part of p with `border` pixels removed from every side.
 Plane crop_border(const Plane& p, int border);

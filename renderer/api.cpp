@@ -1,5 +1,7 @@
 #include "renderer/api.h"
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "renderer/base/camera.h"
@@ -86,6 +88,31 @@ void write_render(const std::string& exr_path, const Image& image, const WriteOp
     if (had_old) fs::rename(backup.temp_path(), exr_path, ec);
     throw;
   }
+}
+
+std::vector<std::string> sweep_range_warnings(const Scene& scene) {
+  std::vector<std::string> out;
+  auto d = scene.camera->dictionary();
+  if (!d || !(d->w > 0)) return out;
+  const std::string file = scene.file.empty() ? "scene" : scene.file;
+  const double s_max = 0.5 * d->S, m_max = 0.5 * d->M_bowl;
+  for (const SceneObject& o : scene.objects) {
+    ObjectAtCentre c = object_at_exposure_centre(scene, o);
+    auto pd = scene.camera->point_dictionary(c.position, c.velocity);
+    if (!pd || !pd->in_front) continue;
+    char buf[256];
+    if (std::abs(pd->s) > s_max) {
+      std::snprintf(buf, sizeof buf, "%s: object %s: s = %.4g lies outside the sweep, |s| <= S/2 = %.4g (its PSF is not the centre PSF)",
+                    file.c_str(), o.name.c_str(), pd->s, s_max);
+      out.push_back(buf);
+    }
+    if (pd->speed > m_max) {
+      std::snprintf(buf, sizeof buf, "%s: object %s: |m| = %.4g px/s lies outside the motion range, |m| <= M/2 = A w/2 = %.4g px/s",
+                    file.c_str(), o.name.c_str(), pd->speed, m_max);
+      out.push_back(buf);
+    }
+  }
+  return out;
 }
 
 }  // namespace sweep

@@ -33,6 +33,11 @@ json render_metadata(const Scene& scene, const RenderResult& r);
 // The per-object labels alone (the value of sweep:objects).
 json object_labels(const Scene& scene);
 
+// One line per object that lies outside the focus sweep's ranges, |s| > S/2 or |m| > M/2 with
+// M = A·w (the paper's Sec. 3): there the PSF is no longer invariant, so one deconvolution does not
+// fit it. Empty for cameras without a sweep.
+std::vector<std::string> sweep_range_warnings(const Scene& scene);
+
 struct WriteOptions {
   std::optional<std::string> preview;  // PNG (or JPEG) path; unset: no preview
   float preview_exposure = 0;          // stops

@@ -219,6 +219,7 @@ void add_exr_metadata(Imf::Header& header, const nlohmann::json& md) {
 struct OiioModule {
   bool (*read)(const char*, Image*, std::string*) = nullptr;
   bool (*write_rgb8)(const char*, int, int, const unsigned char*, std::string*) = nullptr;
+  bool (*render_text)(unsigned char*, int, int, int, int, const char*, int, const float*) = nullptr;  // optional
 };
 
 const OiioModule& oiio() {
@@ -231,6 +232,7 @@ const OiioModule& oiio() {
         OiioModule r;
         r.read = (bool (*)(const char*, Image*, std::string*))dlsym(h, "sweep_oiio_read");
         r.write_rgb8 = (bool (*)(const char*, int, int, const unsigned char*, std::string*))dlsym(h, "sweep_oiio_write_rgb8");
+        r.render_text = (bool (*)(unsigned char*, int, int, int, int, const char*, int, const float*))dlsym(h, "sweep_oiio_render_text");
         if (r.read && r.write_rgb8) return r;
       }
       const char* e = dlerror();
@@ -351,8 +353,7 @@ float auto_preview_exposure(const Image& rgb) {
   return std::clamp(-std::log2(lum[k]), -64.f, 64.f);
 }
 
-void write_png_preview(const std::string& path, const Image& rgb, float exposure) {
-  AtomicOutput out(path);
+std::vector<unsigned char> encode_srgb8(const Image& rgb, float exposure) {
   int r = rgb.channel_index("R"), g = rgb.channel_index("G"), b = rgb.channel_index("B");
   if (r < 0 || g < 0 || b < 0) r = g = b = 0;  // grey image: replicate the first channel
   float scale = std::exp2(exposure);
@@ -366,10 +367,25 @@ void write_png_preview(const std::string& path, const Image& rgb, float exposure
         px[(size_t(y) * rgb.width + x) * 3 + c] = (unsigned char)std::lround(srgb_encode(v) * 255.f);
       }
     }
+  return px;
+}
+
+void write_rgb8(const std::string& path, int width, int height, const std::vector<unsigned char>& px) {
+  AtomicOutput out(path);
   std::string err;
-  if (!oiio().write_rgb8(out.temp_path().c_str(), rgb.width, rgb.height, px.data(), &err))
+  if (!oiio().write_rgb8(out.temp_path().c_str(), width, height, px.data(), &err))
     throw InputError(path + ": cannot write PNG: " + err);
   out.commit();
+}
+
+void write_png_preview(const std::string& path, const Image& rgb, float exposure) {
+  write_rgb8(path, rgb.width, rgb.height, encode_srgb8(rgb, exposure));
+}
+
+bool draw_text(std::vector<unsigned char>& px, int width, int height, int x, int y, const std::string& text, int size,
+               const float colour[3]) {
+  auto fn = oiio().render_text;
+  return fn && fn(px.data(), width, height, x, y, text.c_str(), size, colour);
 }
 
 }  // namespace sweep

@@ -44,6 +44,15 @@ void write_exr(const std::string& path, const Image& img, PixelType type = Pixel
 // 8-bit sRGB PNG preview of an RGB image: multiplied by 2^exposure, then the sRGB transfer curve,
 // clamped to [0,1] (no other tone curve, so a preview pixel equals the display-referred EXR value).
 void write_png_preview(const std::string& path, const Image& rgb, float exposure = 0.f);
+// The same encoding into interleaved 8-bit RGB, and an atomic PNG (or JPEG, by extension) of such a
+// buffer: for figures composed in memory (the contact sheet of `sweep compare`).
+std::vector<unsigned char> encode_srgb8(const Image& rgb, float exposure = 0.f);
+void write_rgb8(const std::string& path, int width, int height, const std::vector<unsigned char>& px);
+// Text into an 8-bit RGB buffer with its baseline-left at (x, y), `size` px high, by OpenImageIO's
+// text renderer and the DejaVu Sans font (Debian's fonts-dejavu-core); false (nothing drawn) when
+// no font is found.
+bool draw_text(std::vector<unsigned char>& px, int width, int height, int x, int y, const std::string& text, int size,
+               const float colour[3]);
 // The exposure (stops) that maps the 99th percentile of the image's positive, finite luminances to
 // 1, clamped to [-64, 64]; 0 for an image with no positive pixel. Percentile of the *positive*
 // pixels, so that a point source on black (a PSF render) is visible, not a black PNG.

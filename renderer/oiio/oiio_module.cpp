@@ -2,6 +2,8 @@
 // dlopen only when a file is not EXR (PNG previews, textures, test photographs). Debian's OIIO
 // links some 260 shared libraries whose loading costs most of a second; commands that touch only
 // EXR files (render, psf, deconvolve, metrics, ...) never pay it.
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
 #include "renderer/image_io.h"
@@ -37,5 +39,16 @@ bool sweep_oiio_write_rgb8(const char* path, int width, int height, const unsign
   if (!ok) *err = o->geterror();
   o->close();
   return ok;
+}
+
+// Draws text into an interleaved 8-bit RGB buffer in place. OIIO looks the font up by name in its
+// font search path (/usr/share/fonts among them).
+bool sweep_oiio_render_text(unsigned char* rgb, int width, int height, int x, int y, const char* text, int size,
+                            const float* colour) {
+  OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
+  OIIO::ImageBuf buf(spec, rgb);
+  for (const char* font : {"DejaVuSans", "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"})
+    if (OIIO::ImageBufAlgo::render_text(buf, x, y, text, size, font, {colour, 3})) return true;
+  return false;
 }
 }

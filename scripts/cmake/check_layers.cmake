@@ -1,6 +1,7 @@
 # The layering rule of the source tree (README "How it is built"), run as the ctest test "layers":
 #   renderer/ (base/, materials/, textures/)  includes only renderer/
 #   camera/, integrators/, post/              include only renderer/ and their own folder
+#   study/ (experiments over the whole core)  includes renderer/, camera/, post/ and itself
 #   nothing but cli/ and bench/ includes cli/ or bench/
 # A file that breaks it is named with the offending line, and the test fails.
 set(_errors "")
@@ -29,6 +30,7 @@ check_folder(renderer "renderer")
 check_folder(camera "renderer;camera")
 check_folder(integrators "renderer;integrators")
 check_folder(post "renderer;post")
+check_folder(study "renderer;camera;post;study")
 if(NOT _errors STREQUAL "")
   message(FATAL_ERROR "layering broken:\n${_errors}")
 endif()
