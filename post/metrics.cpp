@@ -59,7 +59,9 @@ double psnr_from_mse(double mse) {
   return mse > 0 ? -10.0 * std::log10(mse) : std::numeric_limits<double>::infinity();
 }
 
-Plane ssim_map(const Plane& a, const Plane& b) {
+namespace {
+// The local SSIM values in double precision, (W - 10) x (H - 10).
+std::vector<double> local_ssim(const Plane& a, const Plane& b) {
   if (a.width != b.width || a.height != b.height) throw std::invalid_argument("ssim: sizes differ");
   const int W = a.width, H = a.height;
   if (W < 2 * kRadius + 1 || H < 2 * kRadius + 1) throw std::invalid_argument("ssim: image smaller than the 11x11 window");
@@ -72,20 +74,27 @@ Plane ssim_map(const Plane& a, const Plane& b) {
   auto w = gaussian_window();
   auto mx = filter_valid(x, W, H, w), my = filter_valid(y, W, H, w);
   auto sxx = filter_valid(xx, W, H, w), syy = filter_valid(yy, W, H, w), sxy = filter_valid(xy, W, H, w);
-  Plane map(W - 2 * kRadius, H - 2 * kRadius);
+  std::vector<double> map(mx.size());
   for (size_t i = 0; i < mx.size(); ++i) {
     double vx = sxx[i] - mx[i] * mx[i], vy = syy[i] - my[i] * my[i], cxy = sxy[i] - mx[i] * my[i];
-    map.px[i] = float(((2 * mx[i] * my[i] + kC1) * (2 * cxy + kC2)) /
-                      ((mx[i] * mx[i] + my[i] * my[i] + kC1) * (vx + vy + kC2)));
+    map[i] = ((2 * mx[i] * my[i] + kC1) * (2 * cxy + kC2)) / ((mx[i] * mx[i] + my[i] * my[i] + kC1) * (vx + vy + kC2));
   }
+  return map;
+}
+}  // namespace
+
+Plane ssim_map(const Plane& a, const Plane& b) {
+  std::vector<double> m = local_ssim(a, b);
+  Plane map(a.width - 2 * kRadius, a.height - 2 * kRadius);
+  for (size_t i = 0; i < m.size(); ++i) map.px[i] = float(m[i]);
   return map;
 }
 
 double ssim(const Plane& a, const Plane& b) {
-  Plane map = ssim_map(a, b);
+  std::vector<double> m = local_ssim(a, b);
   double sum = 0;
-  for (float v : map.px) sum += v;
-  return sum / double(map.size());
+  for (double v : m) sum += v;
+  return sum / double(m.size());
 }
 
 Plane crop_border(const Plane& p, int border) {
