@@ -37,6 +37,8 @@ find_package(Catch2 2 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
+# xxHash (libxxhash-dev): the checksums of dataset manifests.
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 find_library(FFTW3F_THREADS_LIB fftw3f_threads REQUIRED)
 
 # Debian's OIIO target names /usr/include/opencv4, which exists only with libopencv-dev.
@@ -89,7 +91,7 @@ set_property(SOURCE renderer/install_paths.cpp APPEND PROPERTY COMPILE_DEFINITIO
 # Headers of the core use json, Embree and TBB types; the rest is private.
 target_link_libraries(sweep_core
   PUBLIC nlohmann_json::nlohmann_json embree TBB::tbb
-  PRIVATE OpenEXR::OpenEXR tinyobjloader::tinyobjloader PkgConfig::FFTW3F ${FFTW3F_THREADS_LIB}
+  PRIVATE OpenEXR::OpenEXR tinyobjloader::tinyobjloader PkgConfig::FFTW3F ${FFTW3F_THREADS_LIB} PkgConfig::XXHASH
           Threads::Threads ${CMAKE_DL_LIBS})
 
 # OpenImageIO (every format but EXR) lives in a module loaded on first use: Debian's OIIO links
@@ -158,6 +160,17 @@ include(Catch)
 catch_discover_tests(sweep_tests TEST_SPEC "~[heavy]" WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 catch_discover_tests(sweep_tests TEST_SPEC "[heavy]" TEST_PREFIX "heavy: " PROPERTIES LABELS heavy
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+
+# The Python dataset reader (python/sweep_data), by pytest; a run that collects nothing exits 5
+# and fails.
+add_test(NAME python_sweep_data
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+
+# sweep dataset on a real one-node Slurm cluster (tests/slurm/dataset.sh; about a minute): skipped
+# (exit 77) where Slurm is not installed (scripts/setup installs it).
+add_test(NAME slurm_dataset COMMAND ${CMAKE_SOURCE_DIR}/tests/slurm/dataset.sh $<TARGET_FILE:sweep> ${CMAKE_SOURCE_DIR})
+set_tests_properties(slurm_dataset PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
 
 # The layering rule, as a test: no core file includes a CLI or bench header, and nothing under
 # renderer/ includes a plugin folder.

@@ -1,0 +1,266 @@
+// `sweep dataset` (study/dataset.h, docs/dataset.md) on a tiny spec: the fish scene on a 96² film
+// (same pixel pitch) with the yellow fish at a random depth, speed, direction and place inside it,
+// a random bokeh and noise, 8 spp, 6 items. The promises: every item a pure function of (spec,
+// id) whatever the shard count, worker count, duplicate workers or a kill -9; the manifest's
+// checksums verify; a bad spec fails at plan with one line.
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include "study/dataset.h"
+#include "tests/support/scenes.h"
+
+using namespace sweep;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string write_spec(const std::string& dir, int items = 6) {
+  json spec = {
+      {"scene", std::string(SWEEP_SOURCE_DIR) + "/scenes/fish/fish.json"},
+      {"set", {"film.resolution=[96,96]", "camera.sensor_width=0.00096"}},
+      {"items", items},
+      {"root_seed", 7},
+      {"spp", 8},
+      {"bokeh", {{"choice", {"disc", "bowl", "clipped_bowl"}}}},
+      {"objects", {{"yellow_fish", {{"s", {{"uniform", {-0.3, 0.3}}}}, {"speed", {{"uniform", {0, 40}}}},
+                                    {"direction_deg", {{"uniform", {0, 360}}}},
+                                    {"raster", {{{"uniform", {40, 56}}}, {{"uniform", {40, 56}}}}}}}}},
+      {"noise", {{"gaussian_sigma", {{"log_uniform", {5e-4, 4e-3}}}}, {"poisson_photons", {{"choice", {nullptr, 1000}}}}}},
+      {"strict_placement", true}};
+  const std::string path = dir + "/spec.json";
+  std::ofstream(path) << spec.dump(2);
+  return path;
+}
+
+std::string sweep_cmd(const std::string& args) { return std::string(SWEEP_BINARY) + " " + args; }
+
+int run(const std::string& args) {
+  int st = std::system((sweep_cmd(args) + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+// id -> files (name -> xxh64) from every shard's manifest: the "manifest contents" that must agree.
+std::map<int64_t, json> manifest_files(const std::string& ds) {
+  std::map<int64_t, json> out;
+  for (auto& e : fs::directory_iterator(ds + "/manifest")) {
+    std::ifstream f(e.path());
+    for (std::string line; std::getline(f, line);)
+      if (!line.empty()) {
+        json j = json::parse(line);
+        REQUIRE(out.count(j["id"].get<int64_t>()) == 0);  // each item listed once
+        out[j["id"].get<int64_t>()] = {{"seed", j["seed"]}, {"files", j["files"]}};
+      }
+  }
+  return out;
+}
+
+bool no_temporaries(const std::string& ds) {
+  for (auto& e : fs::directory_iterator(ds + "/items"))
+    if (e.path().filename().string().rfind(".tmp-", 0) == 0) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("dataset: items are the same bytes for 1 shard, 3 shards, 3 shards on 2 workers and after kill -9", "[dataset]") {
+  const std::string dir = test::temp_dir("dataset_same");
+  const std::string spec = write_spec(dir);
+  REQUIRE(run("dataset plan " + spec + " -o " + dir + "/one") == 0);
+  REQUIRE(run("dataset plan " + spec + " -o " + dir + "/three --shards 3") == 0);
+  REQUIRE(run("dataset plan " + spec + " -o " + dir + "/workers --shards 3") == 0);
+  REQUIRE(run("dataset plan " + spec + " -o " + dir + "/killed --shards 3") == 0);
+  // The plan does not depend on the shard count: the same overrides and seeds per id.
+  {
+    std::ifstream a(dir + "/one/plan.jsonl"), b(dir + "/three/plan.jsonl");
+    std::string la, lb;
+    int n = 0;
+    while (std::getline(a, la) && std::getline(b, lb)) {
+      json ja = json::parse(la), jb = json::parse(lb);
+      CHECK(ja["overrides"] == jb["overrides"]);
+      CHECK(ja["seed"] == jb["seed"]);
+      CHECK(ja["seed"].get<uint64_t>() == study::item_seed(7, uint64_t(n)));
+      CHECK(jb["shard"].get<int>() == n % 3);
+      ++n;
+    }
+    CHECK(n == 6);
+  }
+  REQUIRE(run("dataset render " + dir + "/one --quiet --threads 2") == 0);
+  for (int k = 0; k < 3; ++k) REQUIRE(run("dataset render " + dir + "/three --quiet --shard " + std::to_string(k)) == 0);
+  for (int k = 0; k < 3; ++k) REQUIRE(run("dataset render " + dir + "/workers --quiet --workers 2 --threads 2 --shard " + std::to_string(k)) == 0);
+
+  // kill -9 once the first item of shard 0 is in place, then render everything again.
+  pid_t pid = fork();
+  if (pid == 0) {
+    execl(SWEEP_BINARY, SWEEP_BINARY, "dataset", "render", (dir + "/killed").c_str(), "--shard", "0", "--quiet", "--threads", "1",
+          (char*)nullptr);
+    _exit(127);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(dir + "/killed/items/000000") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  CHECK(WIFSIGNALED(status));  // killed mid-shard, not finished
+  for (int k = 0; k < 3; ++k) REQUIRE(run("dataset render " + dir + "/killed --quiet --shard " + std::to_string(k)) == 0);
+
+  auto one = manifest_files(dir + "/one");
+  REQUIRE(one.size() == 6);
+  CHECK(manifest_files(dir + "/three") == one);
+  CHECK(manifest_files(dir + "/workers") == one);
+  CHECK(manifest_files(dir + "/killed") == one);
+  for (const char* ds : {"one", "three", "workers", "killed"}) {
+    INFO(ds);
+    CHECK(no_temporaries(dir + "/" + ds));
+    CHECK(run("dataset verify " + dir + "/" + ds) == 0);
+  }
+}
+
+TEST_CASE("dataset: a lost manifest line is adopted, duplicate workers never corrupt, verify catches a changed byte", "[dataset]") {
+  const std::string dir = test::temp_dir("dataset_faults");
+  const std::string spec = write_spec(dir, 4);
+  const std::string ds = dir + "/ds";
+  REQUIRE(run("dataset plan " + spec + " -o " + ds + " --shards 1") == 0);
+  // Two workers on the same shard at once, by mistake.
+  std::string both = sweep_cmd("dataset render " + ds + " --quiet --threads 1") + " & " + sweep_cmd("dataset render " + ds + " --quiet --threads 1") +
+                     " & wait";
+  REQUIRE(std::system(both.c_str()) == 0);
+  auto good = manifest_files(ds);  // REQUIREs every id once
+  CHECK(good.size() == 4);
+  CHECK(no_temporaries(ds));
+  CHECK(run("dataset verify " + ds) == 0);
+
+  // A crash between the rename and the manifest append: the folder is complete, its line lost.
+  {
+    std::ifstream f(ds + "/manifest/shard-0.jsonl");
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(f, l);) lines.push_back(l);
+    f.close();
+    std::ofstream o(ds + "/manifest/shard-0.jsonl", std::ios::trunc);
+    for (size_t i = 0; i + 1 < lines.size(); ++i) o << lines[i] << "\n";
+  }
+  auto st = test::run_sweep("dataset status " + ds);
+  CHECK(st.out.find("3 of 4 items done") != std::string::npos);
+  CHECK(st.out.find("--array=0") != std::string::npos);
+  auto r = test::run_sweep("dataset render " + ds + " --threads 1");
+  CHECK(r.exit_code == 0);
+  CHECK(r.out.find("0 rendered, 3 already done, 1 adopted") != std::string::npos);
+  CHECK(manifest_files(ds) == good);
+
+  // One flipped byte in one file: verify names it and exits 1; status (sizes only) still passes it.
+  const std::string victim = ds + "/items/000002/sharp.exr";
+  {
+    std::fstream f(victim, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(-100, std::ios::end);
+    char c = 0;
+    f.get(c);
+    f.seekp(-100, std::ios::end);
+    f.put(char(c ^ 0x5a));
+  }
+  auto v = test::run_sweep("dataset verify " + ds);
+  CHECK(v.exit_code == 1);
+  CHECK(v.err.find("000002/sharp.exr: checksum") != std::string::npos);
+  fs::resize_file(victim, 10);
+  auto s2 = test::run_sweep("dataset status " + ds);
+  CHECK(s2.out.find("3 of 4 items done") != std::string::npos);  // now corrupt by size
+}
+
+TEST_CASE("dataset: labels, PSFs and exact ids of an item", "[dataset]") {
+  const std::string dir = test::temp_dir("dataset_item");
+  const std::string spec = write_spec(dir, 1);
+  const std::string ds = dir + "/ds";
+  REQUIRE(run("dataset plan " + spec + " -o " + ds) == 0);
+  REQUIRE(run("dataset render " + ds + " --quiet") == 0);
+  const std::string item = ds + "/items/000000";
+  Image psf = read_image(item + "/psf.exr");
+  CHECK(psf.width == 257);
+  for (const char* ch : {"centre.Y", "floor.Y", "yellow_fish.Y", "blue_fish.Y", "red_fish.Y"}) {
+    INFO(ch);
+    int c = psf.channel_index(ch);
+    REQUIRE(c >= 0);
+    double sum = 0;
+    for (float v : psf.plane(c)) sum += v;
+    CHECK(sum == Approx(1).margin(0.01));  // unit sum; what the 257² grid does not hold is lost
+  }
+  Image sharp = read_image(item + "/sharp.exr");
+  const int id = sharp.channel_index("objectId");
+  REQUIRE(id >= 0);
+  std::set<float> ids;
+  for (float v : sharp.plane(id)) ids.insert(v);
+  for (float v : ids) CHECK(v == std::floor(v));  // exact ids, not averages
+  CHECK(ids.count(1.f));  // the yellow fish is in view
+  std::ifstream lf(item + "/labels.json");
+  json labels = json::parse(lf);
+  json fish = labels["objects"][1];
+  CHECK(fish["name"] == "yellow_fish");
+  CHECK(std::abs(fish["s"].get<double>()) <= 0.3 + 1e-6);
+  CHECK(std::hypot(fish["m"][0].get<double>(), fish["m"][1].get<double>()) <= 40 + 1e-3);
+  CHECK(fish["bbox"].is_array());
+  CHECK(labels["dictionary"]["A"].get<double>() == Approx(100).epsilon(1e-4));
+  // The Python reader opens the real thing (python/tests, SWEEP_TEST_DATASET).
+  std::string py = "cd '" + std::string(SWEEP_SOURCE_DIR) + "' && SWEEP_TEST_DATASET='" + ds +
+                   "' /usr/bin/python3 -m pytest -q -p no:cacheprovider python/tests -k real > '" + dir + "/py.log' 2>&1";
+  int pst = std::system(py.c_str());
+  std::ifstream pl(dir + "/py.log");
+  std::stringstream ps;
+  ps << pl.rdbuf();
+  INFO(ps.str());
+  CHECK(WEXITSTATUS(pst) == 0);
+  CHECK(ps.str().find("1 passed") != std::string::npos);
+}
+
+TEST_CASE("dataset: a bad spec fails at plan with one line and writes nothing", "[dataset]") {
+  const std::string dir = test::temp_dir("dataset_bad");
+  const std::string spec = write_spec(dir);
+  struct Case {
+    std::string set, expect;
+  } cases[] = {
+      {"--set colour=blue", "colour"},
+      {"--set 'objects.yellow_fish.s={\"uniform\":[0.4,0.1]}'", "empty range"},
+      {"--set 'objects.yellow_fish.s={\"uniform\":[0,0.7]}'", "outside the sweep"},
+      {"--set 'objects.yellow_fish.speed={\"uniform\":[0,80]}'", "outside M/2"},
+      {"--set 'objects.shark={\"s\":0}'", "no object named \"shark\""},
+      {"--set items=0", "items"},
+      {"--set 'bokeh={\"choice\":[\"disc\",\"fisheye\"]}' --set root_seed=1", ""},
+  };
+  for (const Case& c : cases) {
+    const std::string out = dir + "/out";
+    auto r = test::run_sweep("dataset plan " + spec + " -o " + out + " " + c.set);
+    INFO(c.set << " -> " << r.err);
+    if (c.expect.empty()) continue;  // an unknown bokeh may be drawn by a later item only: see below
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find(c.expect) != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK_FALSE(fs::exists(out));
+  }
+}
+
+TEST_CASE("dataset: the Slurm script is a throttled, requeueable job array over the shards", "[dataset]") {
+  const std::string dir = test::temp_dir("dataset_slurm");
+  const std::string spec = write_spec(dir);
+  const std::string ds = dir + "/ds";
+  REQUIRE(run("dataset plan " + spec + " -o " + ds + " --shards 4") == 0);
+  auto r = test::run_sweep("dataset slurm " + ds + " --parallel 2 --time 00:10:00 --partition debug");
+  REQUIRE(r.exit_code == 0);
+  std::ifstream f(ds + "/slurm/render.sbatch");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string s = ss.str();
+  CHECK(s.find("#SBATCH --array=0-3%2") != std::string::npos);
+  CHECK(s.find("#SBATCH --requeue") != std::string::npos);
+  CHECK(s.find("/slurm/logs/%A_%a.out") != std::string::npos);
+  CHECK(s.find("#SBATCH --time=00:10:00") != std::string::npos);
+  CHECK(s.find("#SBATCH --partition=debug") != std::string::npos);
+  CHECK(s.find("dataset render") != std::string::npos);
+  CHECK(test::run_sweep("dataset slurm " + ds + " --time 'x;rm'").exit_code == 2);
+}
