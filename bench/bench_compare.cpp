@@ -2,7 +2,7 @@
 // renders are. Runs the study (study/compare.h) on scenes/fish/fish.json at the scene's spp and
 // at a quarter of it, into a temporary folder, and prints per camera the CPU-seconds of its
 // render, the Monte Carlo noise reached (RMS over pixels and sRGB channels of the mean of the two
-// seeds' renders: study/compare.h), the convergence rate between the two counts and the spp
+// seeds' renders, exposure-normalised: study/compare.h), the convergence rate between the two counts and the spp
 // that rate needs for the paper's sensor noise 1e-3. --quick: a 128² crop around the yellow fish
 // at 32 and 8 spp, a smoke run for the test suite.
 #include <unistd.h>
@@ -51,7 +51,7 @@ json run(const BenchOptions& o) {
   for (const auto& cam : opts.cameras) {
     const json& a = lo["cameras"][cam];
     const json& b = hi["cameras"][cam];
-    const double n0 = a["mc_noise"], n1 = b["mc_noise"], cpu = b["cpu_seconds"]["render"];
+    const double n0 = a["mc_noise_normalised"], n1 = b["mc_noise_normalised"], cpu = b["cpu_seconds"]["render"];
     const double rate = std::log(n0 / n1) / std::log(4.0);
     const double spp_target = spp * std::pow(n1 / 1e-3, 1 / rate);
     const double psnr = b["scores"]["frame"]["psnr"];

@@ -26,11 +26,15 @@ Image read_input_image(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path + ": no such file");
   if (fs::is_directory(path, ec)) throw InputError(path + ": is a directory, expected an image");
+  Image img;
   try {
-    return read_image(path);
+    img = read_image(path);
   } catch (const InputError& e) {
     throw InputError(one_line(e.what()));
   }
+  // One NaN would spread through every FFT-based result (convolve, deconvolve, registration).
+  if (std::string bad = first_nonfinite_pixel(img); !bad.empty()) throw InputError(path + ": " + bad);
+  return img;
 }
 
 double require_finite_nonnegative(double v, const std::string& flag) {

@@ -150,12 +150,28 @@ std::vector<std::string> display_order(std::vector<std::string> names) {
   return out;
 }
 
+// Refuses (one line, the number needed) an image whose decoded float data would exceed the limit,
+// from its header, before anything is allocated: a 100-byte PNG can claim 20000 x 20000.
+void check_decoded_size(const std::string& path, long long w, long long h, long long c) {
+  if (w < 1 || h < 1 || c < 1) throw InputError(path + ": image header claims an empty image (" + std::to_string(w) + "x" + std::to_string(h) + ")");
+  const double gib = double(w) * double(h) * double(c) * 4 / double(1ull << 30), limit = max_image_gib();
+  if (gib > limit) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, ": %lldx%lld with %lld channels needs %.2f GiB decoded, over the %.3g GiB limit (SWEEP_MAX_IMAGE_GIB raises it)",
+                  w, h, c, gib, limit);
+    throw InputError(path + buf);
+  }
+}
+
 Image read_exr(const std::string& path) {
   try {
     Imf::InputFile in(path.c_str());
     const Imf::Header& h = in.header();
     Imath::Box2i dw = h.dataWindow();
     int w = dw.max.x - dw.min.x + 1, ht = dw.max.y - dw.min.y + 1;
+    int nch = 0;
+    for (auto it = h.channels().begin(); it != h.channels().end(); ++it) ++nch;
+    check_decoded_size(path, (long long)dw.max.x - dw.min.x + 1, (long long)dw.max.y - dw.min.y + 1, nch);
     std::vector<std::string> names;
     // The opaque A our writer adds for viewers (marked by sweep:syntheticAlpha) is not data.
     const bool synthetic_alpha = h.findTypedAttribute<Imf::IntAttribute>("sweep:syntheticAlpha") != nullptr;
@@ -220,6 +236,7 @@ struct OiioModule {
   bool (*read)(const char*, Image*, std::string*) = nullptr;
   bool (*write_rgb8)(const char*, int, int, const unsigned char*, std::string*) = nullptr;
   bool (*render_text)(unsigned char*, int, int, int, int, const char*, int, const float*) = nullptr;  // optional
+  bool (*probe)(const char*, int*, int*, int*, std::string*) = nullptr;
 };
 
 const OiioModule& oiio() {
@@ -233,7 +250,8 @@ const OiioModule& oiio() {
         r.read = (bool (*)(const char*, Image*, std::string*))dlsym(h, "sweep_oiio_read");
         r.write_rgb8 = (bool (*)(const char*, int, int, const unsigned char*, std::string*))dlsym(h, "sweep_oiio_write_rgb8");
         r.render_text = (bool (*)(unsigned char*, int, int, int, int, const char*, int, const float*))dlsym(h, "sweep_oiio_render_text");
-        if (r.read && r.write_rgb8) return r;
+        r.probe = (bool (*)(const char*, int*, int*, int*, std::string*))dlsym(h, "sweep_oiio_probe");
+        if (r.read && r.write_rgb8 && r.probe) return r;
       }
       const char* e = dlerror();
       errors += ' ';
@@ -252,12 +270,36 @@ bool has_exr_extension(const std::string& path) {
 
 }  // namespace
 
+double max_image_gib() {
+  if (const char* v = std::getenv("SWEEP_MAX_IMAGE_GIB"); v && *v) {
+    char* end = nullptr;
+    double g = std::strtod(v, &end);
+    if (*end == 0 && g > 0 && std::isfinite(g)) return g;
+    throw InputError(std::string("SWEEP_MAX_IMAGE_GIB: expected a number of GiB > 0, got \"") + v + "\"");
+  }
+  return 2.0;
+}
+
+std::string first_nonfinite_pixel(const Image& img) {
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x)
+      for (int c = 0; c < img.nchannels(); ++c) {
+        float v = img.at(x, y, c);
+        if (!std::isfinite(v))
+          return "pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") of channel " + img.channels[c] + " is " +
+                 (std::isnan(v) ? "NaN" : "infinite") + ": images must hold finite values";
+      }
+  return "";
+}
+
 Image read_image(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw InputError(path + ": cannot read image: no such file");
   if (has_exr_extension(path)) return read_exr(path);
   Image img;
   std::string err;
+  int pw = 0, ph = 0, pc = 0;
+  if (oiio().probe(path.c_str(), &pw, &ph, &pc, &err)) check_decoded_size(path, pw, ph, pc);
   if (!oiio().read(path.c_str(), &img, &err)) {
     for (auto& c : err) if (c == '\n' || c == '\r') c = ' ';  // OpenImageIO's messages can span lines
     while (!err.empty() && err.back() == ' ') err.pop_back();
@@ -277,6 +319,7 @@ Image read_scene_image(Params& p, const std::string& key) {
     p.fail(key, msg);
   }
   if (img.width < 1 || img.height < 1 || img.nchannels() < 1) p.fail(key, file + ": empty image");
+  if (std::string bad = first_nonfinite_pixel(img); !bad.empty()) p.fail(key, file + ": " + bad);
   return img;
 }
 

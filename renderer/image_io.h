@@ -34,7 +34,14 @@ enum class PixelType { Float, Half };
 
 // Reads any format OIIO knows (EXR, PNG, JPEG, ...); 8-bit formats are converted to [0,1] floats
 // with no colour transform. Throws InputError naming the file on failure.
+// Refuses, from the header and before decoding, an image whose float data would exceed
+// max_image_gib().
 Image read_image(const std::string& path);
+// The decoded-size limit of read_image in GiB: SWEEP_MAX_IMAGE_GIB, default 2 (a 16384² RGBA float
+// image is 4 GiB; FFT-based post-processing needs several times its input).
+double max_image_gib();
+// "" if every value is finite, else a message naming the first non-finite pixel and channel.
+std::string first_nonfinite_pixel(const Image& img);
 class Params;
 // The image a scene names at `key` (resolved against the scene's folder): every failure, a
 // missing, corrupt or empty file, is an InputError naming the scene file and the JSON path.

@@ -540,9 +540,22 @@ VerifyResult verify_dataset(const std::string& ds) {
   return out;
 }
 
+namespace {
+// A word for a POSIX shell: single-quoted, with each ' written as '\''.
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+}  // namespace
+
 std::string write_slurm_script(const std::string& ds, const std::string& sweep_binary, const SlurmOptions& opts) {
   Dataset d = open_dataset_dir(ds);
   const std::string abs_ds = fs::absolute(ds).lexically_normal().string();
+  // #SBATCH lines are not parsed by a shell: a path with a newline or a space would break them.
+  for (char c : abs_ds)
+    if (c == '\n' || c == '\r' || c == ' ' || c == '%')
+      throw InputError(ds + ": the dataset path holds a space, newline or %, which #SBATCH --output cannot take");
   fs::create_directories(ds + "/slurm/logs");
   std::string array = "0-" + std::to_string(d.shards - 1);
   if (opts.parallel) {
@@ -563,7 +576,7 @@ std::string write_slurm_script(const std::string& ds, const std::string& sweep_b
   if (opts.cpus_per_task > 0) s << "#SBATCH --cpus-per-task=" << opts.cpus_per_task << "\n";
   s << "set -euo pipefail\n"
     << "threads=${SLURM_CPUS_PER_TASK:-0}\n"
-    << "exec '" << sweep_binary << "' dataset render '" << abs_ds << "' --threads \"$threads\"\n";
+    << "exec " << shell_quote(sweep_binary) << " dataset render " << shell_quote(abs_ds) << " --threads \"$threads\"\n";
   const std::string path = ds + "/slurm/render.sbatch";
   write_text(path, s.str());
   ::chmod(path.c_str(), 0755);

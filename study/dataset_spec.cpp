@@ -129,7 +129,8 @@ DatasetSpec dataset_spec_from_json(json j, const std::string& file) {
       s.set.push_back(set[i].get<std::string>());
     }
   }
-  s.items = int64_t(p.get_number("items", std::nullopt, Range::between(1, 1e9)));
+  // At most 10^7 items: plan.jsonl holds a line of ~0.5 kB per item (5 GB at the limit).
+  s.items = int64_t(p.get_number("items", std::nullopt, Range::between(1, 1e7)));
   if (double(s.items) != p.raw()["items"].get<double>()) p.fail("items", "expected a whole number");
   double root = p.get_number("root_seed", 0.0, Range::between(0, 9007199254740992.0));
   if (root != std::floor(root)) p.fail("root_seed", "expected a whole number");

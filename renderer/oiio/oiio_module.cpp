@@ -27,6 +27,20 @@ bool sweep_oiio_read(const char* path, sweep::Image* out, std::string* err) {
   return true;
 }
 
+// The size a file's header claims, without decoding it (so a caller can refuse an image too large
+// to allocate before the decoder allocates it).
+bool sweep_oiio_probe(const char* path, int* width, int* height, int* channels, std::string* err) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) {
+    *err = OIIO::geterror();
+    return false;
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  *width = spec.width, *height = spec.height, *channels = spec.nchannels;
+  in->close();
+  return true;
+}
+
 // Writes an 8-bit RGB image in the format the extension names (PNG for previews).
 bool sweep_oiio_write_rgb8(const char* path, int width, int height, const unsigned char* rgb, std::string* err) {
   OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);

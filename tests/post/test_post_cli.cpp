@@ -1,6 +1,9 @@
 // The post-processing subcommands as a user meets them: the `sweep` binary on files.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <fstream>
+
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -70,6 +73,19 @@ TEST_CASE("convolve, noise, deconvolve and metrics run end to end and keep the h
 TEST_CASE("bad input: one-line error naming the file or flag, exit code 2, no output file", "[post][cli]") {
   Files f;
   std::string out = f.dir.file("out.exr");
+  // One NaN pixel would turn every FFT-based output into NaN: refused, naming the pixel.
+  const std::string nan_pfm = f.dir.file("nan.pfm");
+  {
+    std::ofstream p(nan_pfm, std::ios::binary);
+    p << "Pf\n16 16\n-1.0\n";
+    for (int i = 0; i < 256; ++i) {
+      float v = i == 3 * 16 + 4 ? std::nanf("") : 0.5f;
+      p.write(reinterpret_cast<const char*>(&v), 4);
+    }
+  }
+  // A header that claims 20000 x 20000 in a few bytes: refused before decoding.
+  const std::string liar = f.dir.file("liar.ppm");
+  std::ofstream(liar) << "P6\n20000 20000\n255\nxyz";
   struct Case {
     std::string args, must_name;
   } cases[] = {
@@ -84,6 +100,9 @@ TEST_CASE("bad input: one-line error naming the file or flag, exit code 2, no ou
       {"noise '" + f.image + "' --gaussian 0.1 --poisson -5 --seed 1 -o '" + out + "'", "--poisson"},
       {"metrics '" + f.image + "' '" + f.image + "' --crop -3", "--crop"},
       {"metrics '" + f.image + "' '" + f.dir.file("gone.exr") + "'", "gone.exr"},
+      {"deconvolve '" + nan_pfm + "' --psf '" + f.psf + "' --noise-sigma 0.01 -o '" + out + "'", "pixel (4, 12) of channel Y is NaN"},
+      {"convolve '" + nan_pfm + "' --psf '" + f.psf + "' -o '" + out + "'", "is NaN"},
+      {"convolve '" + liar + "' --psf '" + f.psf + "' -o '" + out + "'", "needs 4.47 GiB decoded, over the 2 GiB limit"},
   };
   for (const auto& c : cases) {
     auto r = test::run_sweep(c.args);

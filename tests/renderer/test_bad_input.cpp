@@ -132,7 +132,13 @@ TEST_CASE("broken files a scene refers to: one-line error naming the scene and t
       {"corrupt environment map", "sky.png", "this is not a PNG", "\"objects\"",
        "\"lights\": [{\"type\": \"environment_map\", \"file\": \"sky.png\"}], \"objects\"", "lights[0].file: "},
       {"corrupt texture", "t.png", "\x89PNG garbage", "\"reflectance\": [0.5, 0.5, 0.5]",
-       "\"reflectance\": {\"texture\": {\"type\": \"image\", \"file\": \"t.png\"}}", "materials.grey.reflectance"},
+       "\"reflectance\": {\"texture\": \"image\", \"file\": \"t.png\"}", "materials.grey.reflectance.file: "},
+      // A 30-byte PPM whose header claims 20000 x 20000: refused from the header (4.47 GiB decoded
+      // against the 2 GiB limit) before the decoder allocates anything.
+      {"texture header claiming 20000x20000", "t.ppm", "P6\n20000 20000\n255\nxyz", "\"reflectance\": [0.5, 0.5, 0.5]",
+       "\"reflectance\": {\"texture\": \"image\", \"file\": \"t.ppm\"}", "needs 4.47 GiB decoded"},
+      {"texture with a NaN texel", "t.pfm", std::string("PF\n1 1\n-1.0\n") + std::string("\x00\x00\xc0\x7f\x00\x00\xc0\x7f\x00\x00\xc0\x7f", 12),
+       "\"reflectance\": [0.5, 0.5, 0.5]", "\"reflectance\": {\"texture\": \"image\", \"file\": \"t.pfm\"}", "is NaN"},
   };
   for (const auto& c : cases) {
     std::string dir = temp_dir("badfile");
