@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <fstream>
 #include <filesystem>
 
 #include <dlfcn.h>
@@ -429,6 +430,15 @@ bool draw_text(std::vector<unsigned char>& px, int width, int height, int x, int
                const float colour[3]) {
   auto fn = oiio().render_text;
   return fn && fn(px.data(), width, height, x, y, text.c_str(), size, colour);
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  AtomicOutput out(path);
+  std::ofstream f(out.temp_path(), std::ios::binary);
+  f << text;
+  f.close();
+  if (!f) throw InputError(path + ": cannot write: " + std::strerror(errno));
+  out.commit();
 }
 
 }  // namespace sweep

@@ -91,4 +91,7 @@ class AtomicOutput {
   int slot_ = -1;  // its place in the signal handler's list of temporaries
 };
 
+// A text file (CSV, JSON) written through an AtomicOutput: complete or not there.
+void write_text_file(const std::string& path, const std::string& text);
+
 }  // namespace sweep

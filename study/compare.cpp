@@ -123,14 +123,6 @@ void make_directory(const std::string& dir) {
   if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) throw InputError(dir + ": not a folder");
 }
 
-void write_text_atomic(const std::string& path, const std::string& text) {
-  AtomicOutput out(path);
-  std::ofstream f(out.temp_path(), std::ios::binary);
-  f << text;
-  f.close();
-  if (!f) throw InputError(path + ": cannot write: " + std::strerror(errno));
-  out.commit();
-}
 
 }  // namespace
 
@@ -357,7 +349,7 @@ CompareResult compare_loaded(std::unique_ptr<Scene> base, const std::string& sce
   for (auto& r : result.rows)
     csv << r.camera << "," << r.region << "," << std::fixed << std::setprecision(4) << r.psnr << "," << r.ssim << ","
         << r.shift_x << "," << r.shift_y << "\n";
-  write_text_atomic(dir + "metrics.csv", csv.str());
+  write_text_file(dir + "metrics.csv", csv.str());
   if (opts.contact_sheet) {
     say("contact sheet");
     write_contact_sheet(dir + "contact.png", truth_rgb, columns, focus_region >= 0 ? &regions[focus_region] : nullptr);
@@ -365,7 +357,7 @@ CompareResult compare_loaded(std::unique_ptr<Scene> base, const std::string& sce
   }
   summary["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   result.summary = summary;
-  write_text_atomic(dir + "summary.json", summary.dump(2) + "\n");
+  write_text_file(dir + "summary.json", summary.dump(2) + "\n");
   return result;
 }
 }  // namespace

@@ -77,14 +77,6 @@ std::pair<std::string, uint64_t> hash_file(const std::string& path) {
   return {hex, bytes};
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  AtomicOutput out(path);
-  std::ofstream f(out.temp_path(), std::ios::binary);
-  f << text;
-  f.close();
-  if (!f) throw InputError(path + ": cannot write: " + std::strerror(errno));
-  out.commit();
-}
 
 json read_json_file(const std::string& path) { return parse_json_input(read_text_input(path, "dataset file"), path); }
 
@@ -269,7 +261,7 @@ double render_item_files(const DatasetSpec& spec, const PlannedItem& item, const
                  {"film", {scene->film.width, scene->film.height}}, {"overrides", item.overrides},
                  {"dictionary", dict ? dictionary_json(*dict) : json(nullptr)}, {"objects", objects},
                  {"sharp_spp", gt["sampler"]["spp"]}};
-  write_text(folder + "/labels.json", labels.dump(2) + "\n");
+  write_text_file(folder + "/labels.json", labels.dump(2) + "\n");
   return render_cpu;
 }
 
@@ -345,7 +337,7 @@ void plan_dataset(const std::string& spec_file, const std::vector<std::string>& 
   // The plan first, dataset.json last: a folder with dataset.json is a complete plan.
   std::string plan;
   for (int64_t id = 0; id < items; ++id) plan += plan_item(spec, id, opts.shards).to_json().dump() + "\n";
-  write_text(ds + "/plan.jsonl", plan);
+  write_text_file(ds + "/plan.jsonl", plan);
   json info = {{"schema", kDatasetSchema},
                {"sweep_version", SWEEP_VERSION},
                {"spec_file", fs::absolute(spec_file).lexically_normal().string()},
@@ -360,7 +352,7 @@ void plan_dataset(const std::string& spec_file, const std::vector<std::string>& 
                {"seed_rule", "item_seed = splitmix64(root_seed ^ splitmix64(id)) >> 11; draw k: (splitmix64(item_seed + k * 0x9E3779B97F4A7C15) >> 11) * 2^-53; render seed item_seed, noise seed item_seed + 1"},
                {"shard_rule", "shard = id % shards"}};
   if (opts.items) info["spec"]["items"] = items;
-  write_text(ds + "/dataset.json", info.dump(2) + "\n");
+  write_text_file(ds + "/dataset.json", info.dump(2) + "\n");
 }
 
 std::optional<int> shard_from_environment() {
@@ -578,7 +570,7 @@ std::string write_slurm_script(const std::string& ds, const std::string& sweep_b
     << "threads=${SLURM_CPUS_PER_TASK:-0}\n"
     << "exec " << shell_quote(sweep_binary) << " dataset render " << shell_quote(abs_ds) << " --threads \"$threads\"\n";
   const std::string path = ds + "/slurm/render.sbatch";
-  write_text(path, s.str());
+  write_text_file(path, s.str());
   ::chmod(path.c_str(), 0755);
   return path;
 }
