@@ -172,6 +172,29 @@ add_test(NAME python_sweep_data
 add_test(NAME slurm_dataset COMMAND ${CMAKE_SOURCE_DIR}/tests/slurm/dataset.sh $<TARGET_FILE:sweep> ${CMAKE_SOURCE_DIR})
 set_tests_properties(slurm_dataset PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
 
+# --- The Python module `import sweep` (python/module.cpp: a thin layer over the core, like cli/),
+# for /usr/bin/python3 with Debian's pybind11-dev, into build/python/ beside a link to the
+# pure-Python dataset reader (python/sweep_data), so that PYTHONPATH=build/python imports both.
+# Without pybind11 it is skipped (and the Python tests skip their module half).
+set(PYBIND11_FINDPYTHON ON)
+set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the sweep module is built for")
+find_package(pybind11 CONFIG QUIET)
+if(pybind11_FOUND)
+  file(GLOB SWEEP_PYTHON_SOURCES CONFIGURE_DEPENDS python/*.cpp)
+  pybind11_add_module(sweep_python NO_EXTRAS ${SWEEP_PYTHON_SOURCES})
+  target_link_libraries(sweep_python PRIVATE sweep_core)
+  add_dependencies(sweep_python sweep_oiio)
+  set_target_properties(sweep_python PROPERTIES OUTPUT_NAME sweep LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python
+    BUILD_RPATH "\$ORIGIN/..")
+  if(NOT EXISTS ${CMAKE_BINARY_DIR}/python/sweep_data)
+    file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+    file(CREATE_LINK ${CMAKE_SOURCE_DIR}/python/sweep_data ${CMAKE_BINARY_DIR}/python/sweep_data SYMBOLIC)
+  endif()
+else()
+  message(STATUS "pybind11 not found (Debian: pybind11-dev): the Python module is not built")
+endif()
+set_tests_properties(python_sweep_data PROPERTIES ENVIRONMENT "SWEEP_BUILD_DIR=${CMAKE_BINARY_DIR}")
+
 # The layering rule, as a test: no core file includes a CLI or bench header, and nothing under
 # renderer/ includes a plugin folder.
 add_test(NAME layers COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/scripts/cmake/check_layers.cmake)

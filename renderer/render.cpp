@@ -88,6 +88,7 @@ RenderResult render(const Scene& scene, const RenderOptions& opts) {
       for (int tile = range.begin(); tile != range.end(); ++tile) {
         int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
         for (int y = y0; y < std::min(y0 + kTile, film.height); ++y) {
+          if (opts.cancel && opts.cancel->load(std::memory_order_relaxed)) return;
           for (int x = x0; x < std::min(x0 + kTile, film.width); ++x) {
             acc->reset();
             for (int s = 0; s < res.spp; ++s) {
@@ -123,6 +124,7 @@ RenderResult render(const Scene& scene, const RenderOptions& opts) {
   });
   finished = true;
   if (monitor.joinable()) monitor.join();
+  if (opts.cancel && opts.cancel->load()) throw RenderCancelled();
   if (opts.progress) opts.progress(1.0);
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   res.cpu_seconds = double(std::clock() - c0) / CLOCKS_PER_SEC;

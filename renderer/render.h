@@ -3,6 +3,7 @@
 #pragma once
 #include <atomic>
 #include <functional>
+#include <stdexcept>
 
 #include "renderer/base/integrator.h"
 #include "renderer/image_io.h"
@@ -16,6 +17,14 @@ struct RenderOptions {
   std::optional<uint64_t> seed;  // unset: the scene's
   // Called from a monitoring thread about twice a second with the fraction done.
   std::function<void(double)> progress;
+  // Set (from any thread) to stop the render early: each worker stops at its next pixel row and
+  // render() throws RenderCancelled. Null: never checked, and the render is unchanged.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+// What render() throws when RenderOptions::cancel was set.
+struct RenderCancelled : std::runtime_error {
+  RenderCancelled() : std::runtime_error("render cancelled") {}
 };
 
 struct RenderResult {
