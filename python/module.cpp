@@ -57,6 +57,21 @@ json from_py(py::handle o, const std::string& what) {
   return json::parse(text);
 }
 
+// Header attributes as values: the writer stores a JSON object or array as its text (image_io.h),
+// so such text is given back parsed (sweep:camera, sweep:scene, sweep:objects ...) and writes
+// back byte for byte.
+json metadata_values(const json& md) {
+  json out = md;
+  for (auto& [k, v] : out.items()) {
+    if (!v.is_string()) continue;
+    const std::string& t = v.get_ref<const std::string&>();
+    if (t.empty() || (t[0] != '{' && t[0] != '[')) continue;
+    json parsed = json::parse(t, nullptr, false);
+    if (!parsed.is_discarded() && parsed.dump() == t) v = std::move(parsed);
+  }
+  return out;
+}
+
 // --- Images -------------------------------------------------------------------------------------
 struct PyImage {
   Image img;
@@ -334,6 +349,14 @@ void write_py(PyImage& p, const std::string& path, py::object preview, py::objec
   write_render(path, p.img, wo);
 }
 
+// The FFT thread count is process-wide (post/fft.h): a call sets it and computes under this lock, so
+// calls from several Python threads each run as the CLI's would.
+std::mutex g_fft_mutex;
+struct FftThreads {  // sets the count for one call, and back to the default (all cores) after it
+  explicit FftThreads(int n) { post::set_fft_threads(n); }
+  ~FftThreads() { post::set_fft_threads(0); }
+};
+
 // --- Post ---------------------------------------------------------------------------------------------
 py::object deconvolve_py(py::object image, py::object psf, const std::string& method, const std::string& prior,
                          std::optional<double> nsr, std::optional<double> noise_sigma, std::optional<double> gamma,
@@ -362,9 +385,8 @@ py::object deconvolve_py(py::object image, py::object psf, const std::string& me
   Image out;
   {
     py::gil_scoped_release release;
-    static std::mutex fft_mutex;  // the FFT thread count is global
-    std::lock_guard<std::mutex> lock(fft_mutex);
-    post::set_fft_threads(nthreads);
+    std::lock_guard<std::mutex> lock(g_fft_mutex);
+    FftThreads fft_threads(nthreads);
     out = post::deconvolve_image(in, p, d);
   }
   return like_input(image, std::move(out));
@@ -378,9 +400,8 @@ py::object convolve_py(py::object image, py::object psf, const std::string& boun
   post::Plane p = psf_plane(psf);
   {
     py::gil_scoped_release release;
-    static std::mutex fft_mutex;
-    std::lock_guard<std::mutex> lock(fft_mutex);
-    post::set_fft_threads(nthreads);
+    std::lock_guard<std::mutex> lock(g_fft_mutex);
+    FftThreads fft_threads(nthreads);
     for (int c = 0; c < img.nchannels(); ++c)
       img.set_plane(c, post::convolve_plane(post::Plane(img.width, img.height, img.plane(c)), p, b).px);
   }
@@ -430,6 +451,7 @@ py::object metrics_py(py::object result, py::object reference, bool do_register,
   json out;
   {
     py::gil_scoped_release release;
+    std::lock_guard<std::mutex> lock(g_fft_mutex);
     if (do_register) {
       post::Shift s = post::estimate_shift(a, b);
       for (auto& p : a) p = post::apply_shift(p, post::Shift{-s.dx, -s.dy});
@@ -583,7 +605,7 @@ class SceneError(ValueError):
       .def_property_readonly("width", [](const PyImage& p) { return p.img.width; })
       .def_property_readonly("height", [](const PyImage& p) { return p.img.height; })
       .def_property_readonly("channels", [](const PyImage& p) { return p.img.channels; })
-      .def_property("metadata", [](const PyImage& p) { return to_py(p.img.metadata); },
+      .def_property("metadata", [](const PyImage& p) { return to_py(metadata_values(p.img.metadata)); },
                     [](PyImage& p, py::object md) {
                       json j = from_py(md, "metadata");
                       if (!j.is_object()) throw py::value_error("metadata: expected a dict");

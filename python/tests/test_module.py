@@ -55,10 +55,15 @@ def test_render_matches_cli(small_render, tmp_path):
     md = img.metadata
     assert md["sweep:spp"] == 4 and md["sweep:seed"] == 3
     assert md["sweep:sceneHash"] == ref.metadata["sweep:sceneHash"]
+    assert md["sweep:scene"] == scene.info() and [o["name"] for o in md["sweep:objects"]] == [
+        o["name"] for o in scene.info()["objects"]]
     # .write is `sweep render`'s writer: EXR and preview, and the EXR reads back identical.
     img.write(str(tmp_path / "py.exr"))
     assert (tmp_path / "py.png").exists()
-    channels_equal(sweep.read_exr(str(tmp_path / "py.exr")), ref)
+    back = sweep.read_exr(str(tmp_path / "py.exr"))
+    channels_equal(back, ref)
+    assert {k: v for k, v in back.metadata.items() if k != "sweep:renderSeconds"} == {
+        k: v for k, v in ref.metadata.items() if k != "sweep:renderSeconds"}
 
 
 def test_scene_from_dict_and_info(small_render):
