@@ -3,6 +3,8 @@
 #   camera/, integrators/, post/              include only renderer/ and their own folder
 #   study/ (experiments over the whole core)  includes renderer/, camera/, post/ and itself
 #   nothing but cli/ and bench/ includes cli/ or bench/
+#   python/ (the module, a thin layer like cli/) includes the core only: renderer/, camera/,
+#   integrators/, post/, study/
 # A file that breaks it is named with the offending line, and the test fails.
 set(_errors "")
 function(check_folder folder allowed)
@@ -31,6 +33,7 @@ check_folder(camera "renderer;camera")
 check_folder(integrators "renderer;integrators")
 check_folder(post "renderer;post")
 check_folder(study "renderer;camera;post;study")
+check_folder(python "renderer;camera;integrators;post;study")
 if(NOT _errors STREQUAL "")
   message(FATAL_ERROR "layering broken:\n${_errors}")
 endif()
