@@ -142,12 +142,12 @@ install(FILES ${CMAKE_BINARY_DIR}/SweepConfig.cmake ${CMAKE_BINARY_DIR}/SweepCon
 # ctest label "heavy" and are left out of the default run (README: ctest -L heavy runs them).
 enable_testing()
 file(GLOB_RECURSE SWEEP_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
-# catch_discover_tests hands test names to CMake as a list, and a '[' or ']' in a name breaks it
+# catch_discover_tests hands test names to CMake as a list, and a '[', ']' or ';' in a name breaks it
 # (tests silently merge into one): refuse such names here rather than lose tests.
 foreach(_f ${SWEEP_TEST_SOURCES})
-  file(STRINGS ${_f} _bad REGEX "TEST_CASE\\(\"[^\"]*(\\[|\\])")
+  file(STRINGS ${_f} _bad REGEX "TEST_CASE\\(\"[^\"]*(\\[|\\]|;)")
   if(_bad)
-    message(FATAL_ERROR "${_f}: a TEST_CASE name contains '[' or ']', which breaks ctest discovery")
+    message(FATAL_ERROR "${_f}: a TEST_CASE name contains '[', ']' or ';', which breaks ctest discovery")
   endif()
 endforeach()
 add_executable(sweep_tests ${SWEEP_TEST_SOURCES})

@@ -131,7 +131,7 @@ TEST_CASE("sensor_linear sweeps between the same focus ends, nearly diopter-line
   CHECK(std::abs(in_focus(1 / 1.5)) > 1e-3);  // the laws differ there, by more than the tolerance
 }
 
-TEST_CASE("physical magnification breathes by v(t)/v_ref; compensated does not", "[focus_sweep]") {
+TEST_CASE("physical magnification breathes by v(t)/v_ref, compensated does not", "[focus_sweep]") {
   // A pinhole-sized aperture isolates the magnification: an off-axis static point's image then
   // slides radially from r0·v(-T/2)/v_ref to r0·v(T/2)/v_ref over the exposure.
   for (std::string mag : {"physical", "compensated"}) {

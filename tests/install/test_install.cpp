@@ -121,7 +121,7 @@ TEST_CASE("install: the installed sweep renders a gold, PNG-textured scene with 
   fs::remove_all(dir);
 }
 
-TEST_CASE("install: an external ring-bokeh plugin builds against the package, passes chi-square, renders; bad plugins exit 2", "[install]") {
+TEST_CASE("install: an external ring-bokeh plugin builds against the package, passes chi-square, renders, and bad plugins exit 2", "[install]") {
   std::string dir = test::temp_dir("plugin");
   std::string prefix = install(dir);
   std::string build = dir + "/ring-build";

@@ -84,7 +84,7 @@ TEST_CASE("preview exposure auto: a point-source render gives a visible PNG, a f
   CHECK_FALSE(std::filesystem::exists(dir + "/x.exr"));
 }
 
-TEST_CASE("--help shows defaults and plain ranges; a key of another camera type names the types that take it", "[output][cli]") {
+TEST_CASE("--help shows defaults and plain ranges, and a key of another camera type names the types that take it", "[output][cli]") {
   auto h = run_sweep("render --help");
   REQUIRE(h.exit_code == 0);
   CHECK(h.out.find("4611686018427387904") == std::string::npos);
