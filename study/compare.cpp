@@ -29,7 +29,7 @@ namespace {
 
 using post::Plane;
 
-struct Camera {
+struct CameraRun {
   std::string name;
   std::unique_ptr<Scene> scene;
   PsfParams psf;
@@ -173,9 +173,9 @@ CompareResult compare_loaded(std::unique_ptr<Scene> base, const std::string& sce
   if (opts.focus_object) focus_depth = object_depth(*base, *opts.focus_object);
 
   const CameraDictionary dict = *base->camera->dictionary();
-  std::vector<Camera> cams;
+  std::vector<CameraRun> cams;
   for (auto& name : opts.cameras) {
-    Camera c;
+    CameraRun c;
     c.name = name;
     c.sweep = name != kNormalCamera;
     try {
@@ -265,7 +265,7 @@ CompareResult compare_loaded(std::unique_ptr<Scene> base, const std::string& sce
   CompareResult result;
   std::vector<ContactColumn> columns;
   for (size_t i = 0; i < cams.size(); ++i) {
-    Camera& c = cams[i];
+    CameraRun& c = cams[i];
     const std::string tag = c.name + " (" + std::to_string(i + 1) + "/" + std::to_string(cams.size()) + ")";
     json cj = {{"eta", c.eta}, {"psf", {{"kind", c.psf_kind}, {"A", c.psf.A}, {"w", c.psf.w}, {"T", c.psf.T},
                                         {"s", c.psf.s}, {"m", {c.psf.m.x, c.psf.m.y}}}}};

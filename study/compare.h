@@ -12,11 +12,13 @@
 //      1/eta;
 //   3. Wiener deconvolution, power-law prior, noise level sqrt(sigma^2 + photon + MC variance)/eta,
 //      taper boundary (post/boundary.h);
-//   4. PSNR and SSIM over the frame and per object (study/region_scores.h), each object scored
-//      against its truth where the camera's deconvolution puts it (a focus sweep: at its in-focus
-//      time, m·s/w from t = 0), or at the shift registration finds (`register_shifts`).
+//   4. PSNR and SSIM over the frame and per object (study/region_scores.h) against the ground
+//      truth where the camera's deconvolution puts each object: for a focus sweep a second pinhole
+//      render with every object frozen at its in-focus time s/w (m·s/w px from t = 0), for the
+//      normal camera the t = 0 one; `register_shifts` also aligns each region by the residual shift
+//      that minimises its MSE.
 // Outputs in OUTDIR (docs/compare.md): metrics.csv, summary.json, blurred_/noisy_/deconvolved_/
-// psf_<camera>.exr, ground_truth.exr, contact.png. Renders already in OUTDIR whose header key
+// psf_<camera>.exr, ground_truth.exr, ground_truth_in_focus.exr, contact.png. Renders already in OUTDIR whose header key
 // (scene hash, spp, seed) matches are reused.
 #pragma once
 #include <functional>

@@ -10,10 +10,10 @@
 // its index (an edge pixel that mixes it with anything else has a fractional id), inside the
 // same crop.
 //
-// Shift: an object region can be scored against the ground truth moved by a shift (dx, dy) px
-// (result(x) ~ truth(x - shift)): a moving object that a focus sweep deconvolves appears where it
-// was at its in-focus time s/w, m·s/w pixels from its place at t = 0 (docs/compare.md), so that is
-// where its truth is taken. The mask moves with it (rounded to whole pixels).
+// Shift: a region can be scored against the truth moved by a shift (dx, dy) px (result(x) ~
+// truth(x - shift)), the residual that --register finds; the mask moves with it (rounded to whole
+// pixels). (Where a focus sweep puts a moving object, at its in-focus time, is handled by scoring
+// against a ground truth rendered there: study/compare.h.)
 #pragma once
 #include <string>
 #include <vector>
