@@ -72,16 +72,16 @@ bool no_temporaries(const std::string& ds) {
 
 }  // namespace
 
-TEST_CASE("dataset: items are the same bytes for 1 shard, 3 shards, 3 shards on 2 workers and after kill -9", "[dataset]") {
+TEST_CASE("dataset: items are the same bytes for 1 shard, 4 shards, 4 shards on 2 workers and after kill -9", "[dataset]") {
   const std::string dir = test::temp_dir("dataset_same");
   const std::string spec = write_spec(dir);
   REQUIRE(run("dataset plan " + spec + " -o " + dir + "/one") == 0);
-  REQUIRE(run("dataset plan " + spec + " -o " + dir + "/three --shards 3") == 0);
-  REQUIRE(run("dataset plan " + spec + " -o " + dir + "/workers --shards 3") == 0);
-  REQUIRE(run("dataset plan " + spec + " -o " + dir + "/killed --shards 3") == 0);
+  REQUIRE(run("dataset plan " + spec + " -o " + dir + "/four --shards 4") == 0);
+  REQUIRE(run("dataset plan " + spec + " -o " + dir + "/workers --shards 4") == 0);
+  REQUIRE(run("dataset plan " + spec + " -o " + dir + "/killed --shards 4") == 0);
   // The plan does not depend on the shard count: the same overrides and seeds per id.
   {
-    std::ifstream a(dir + "/one/plan.jsonl"), b(dir + "/three/plan.jsonl");
+    std::ifstream a(dir + "/one/plan.jsonl"), b(dir + "/four/plan.jsonl");
     std::string la, lb;
     int n = 0;
     while (std::getline(a, la) && std::getline(b, lb)) {
@@ -89,14 +89,14 @@ TEST_CASE("dataset: items are the same bytes for 1 shard, 3 shards, 3 shards on 
       CHECK(ja["overrides"] == jb["overrides"]);
       CHECK(ja["seed"] == jb["seed"]);
       CHECK(ja["seed"].get<uint64_t>() == study::item_seed(7, uint64_t(n)));
-      CHECK(jb["shard"].get<int>() == n % 3);
+      CHECK(jb["shard"].get<int>() == n % 4);
       ++n;
     }
     CHECK(n == 6);
   }
   REQUIRE(run("dataset render " + dir + "/one --quiet --threads 2") == 0);
-  for (int k = 0; k < 3; ++k) REQUIRE(run("dataset render " + dir + "/three --quiet --shard " + std::to_string(k)) == 0);
-  for (int k = 0; k < 3; ++k) REQUIRE(run("dataset render " + dir + "/workers --quiet --workers 2 --threads 2 --shard " + std::to_string(k)) == 0);
+  for (int k = 0; k < 4; ++k) REQUIRE(run("dataset render " + dir + "/four --quiet --shard " + std::to_string(k)) == 0);
+  for (int k = 0; k < 4; ++k) REQUIRE(run("dataset render " + dir + "/workers --quiet --workers 2 --threads 2 --shard " + std::to_string(k)) == 0);
 
   // kill -9 once the first item of shard 0 is in place, then render everything again.
   pid_t pid = fork();
@@ -112,14 +112,14 @@ TEST_CASE("dataset: items are the same bytes for 1 shard, 3 shards, 3 shards on 
   int status = 0;
   waitpid(pid, &status, 0);
   CHECK(WIFSIGNALED(status));  // killed mid-shard, not finished
-  for (int k = 0; k < 3; ++k) REQUIRE(run("dataset render " + dir + "/killed --quiet --shard " + std::to_string(k)) == 0);
+  for (int k = 0; k < 4; ++k) REQUIRE(run("dataset render " + dir + "/killed --quiet --shard " + std::to_string(k)) == 0);
 
   auto one = manifest_files(dir + "/one");
   REQUIRE(one.size() == 6);
-  CHECK(manifest_files(dir + "/three") == one);
+  CHECK(manifest_files(dir + "/four") == one);
   CHECK(manifest_files(dir + "/workers") == one);
   CHECK(manifest_files(dir + "/killed") == one);
-  for (const char* ds : {"one", "three", "workers", "killed"}) {
+  for (const char* ds : {"one", "four", "workers", "killed"}) {
     INFO(ds);
     CHECK(no_temporaries(dir + "/" + ds));
     CHECK(run("dataset verify " + dir + "/" + ds) == 0);
