@@ -274,12 +274,15 @@ void remove_stale_temporaries(const std::string& items_dir) {
   for (auto& e : fs::directory_iterator(items_dir, ec)) {
     const std::string n = e.path().filename().string();
     if (n.rfind(".tmp-", 0) != 0) continue;
-    // .tmp-<id>-<host>-<pid>
-    size_t last = n.rfind('-');
-    if (last == std::string::npos) continue;
-    const std::string rest = n.substr(0, last);
-    int pid = std::atoi(n.c_str() + last + 1);
-    if (rest.size() > host.size() && rest.compare(rest.size() - host.size(), host.size(), host) == 0 && !pid_alive(pid))
+    // .tmp-<id>-<host>-<pid>-<n>: parsed from the end (a host name may hold '-').
+    const size_t a = n.rfind('-');
+    if (a == std::string::npos) continue;
+    const std::string head = n.substr(0, a);
+    const size_t b = head.rfind('-');
+    if (b == std::string::npos) continue;
+    const std::string rest = head.substr(0, b);
+    const int pid = std::atoi(head.c_str() + b + 1);
+    if (rest.size() > host.size() + 1 && rest.compare(rest.size() - host.size() - 1, host.size() + 1, "-" + host) == 0 && !pid_alive(pid))
       fs::remove_all(e.path(), ec);
   }
 }

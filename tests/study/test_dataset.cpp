@@ -149,6 +149,17 @@ TEST_CASE("dataset: a lost manifest line is adopted, duplicate workers never cor
     std::ofstream o(ds + "/manifest/shard-0.jsonl", std::ios::trunc);
     for (size_t i = 0; i + 1 < lines.size(); ++i) o << lines[i] << "\n";
   }
+  // A temporary of a process that is gone (kill -9 mid-item; the pid is a child that has exited),
+  // and one of another host, which this host cannot judge and leaves alone.
+  pid_t dead = fork();
+  if (dead == 0) _exit(0);
+  waitpid(dead, nullptr, 0);
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  const std::string stale = ds + "/items/.tmp-000003-" + std::string(host) + "-" + std::to_string(dead) + "-1";  // "-1": the worker index, not a pid
+  const std::string foreign = ds + "/items/.tmp-000003-other-host-1-0";
+  fs::create_directories(stale);
+  fs::create_directories(foreign);
   auto st = test::run_sweep("dataset status " + ds);
   CHECK(st.out.find("3 of 4 items done") != std::string::npos);
   CHECK(st.out.find("--array=0") != std::string::npos);
@@ -156,6 +167,9 @@ TEST_CASE("dataset: a lost manifest line is adopted, duplicate workers never cor
   CHECK(r.exit_code == 0);
   CHECK(r.out.find("0 rendered, 3 already done, 1 adopted") != std::string::npos);
   CHECK(manifest_files(ds) == good);
+  CHECK_FALSE(fs::exists(stale));
+  CHECK(fs::exists(foreign));
+  fs::remove_all(foreign);
 
   // One flipped byte in one file: verify names it and exits 1; status (sizes only) still passes it.
   const std::string victim = ds + "/items/000002/sharp.exr";
