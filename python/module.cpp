@@ -84,7 +84,11 @@ std::vector<std::string> default_channels(int c) {
   if (c == 3) return {"R", "G", "B"};
   if (c == 4) return {"R", "G", "B", "A"};
   std::vector<std::string> out;
-  for (int i = 0; i < c; ++i) out.push_back("C" + std::to_string(i));
+  for (int i = 0; i < c; ++i) {
+    std::string name = "C";  // appended, not "C" + string: GCC 12's -Wrestrict misfires on that (PR 105329)
+    name += std::to_string(i);
+    out.push_back(name);
+  }
   return out;
 }
 

@@ -506,7 +506,10 @@ DatasetStatus dataset_status(const std::string& ds) {
     ok ? ++s.done : ++s.corrupt;
   }
   for (auto& s : out.shards)
-    if (s.missing || s.corrupt) out.resubmit_array += (out.resubmit_array.empty() ? "" : ",") + std::to_string(s.shard);
+    if (s.missing || s.corrupt) {
+      if (!out.resubmit_array.empty()) out.resubmit_array += ',';
+      out.resubmit_array += std::to_string(s.shard);
+    }
   return out;
 }
 
@@ -552,10 +555,12 @@ std::string write_slurm_script(const std::string& ds, const std::string& sweep_b
     if (c == '\n' || c == '\r' || c == ' ' || c == '%')
       throw InputError(ds + ": the dataset path holds a space, newline or %, which #SBATCH --output cannot take");
   fs::create_directories(ds + "/slurm/logs");
-  std::string array = "0-" + std::to_string(d.shards - 1);
+  std::string array = "0-";  // appended: GCC 12's -Wrestrict misfires on "literal" + string (PR 105329)
+  array += std::to_string(d.shards - 1);
   if (opts.parallel) {
     if (*opts.parallel < 1) throw InputError("--parallel: expected a count >= 1");
-    array += "%" + std::to_string(*opts.parallel);
+    array += '%';
+    array += std::to_string(*opts.parallel);
   }
   std::ostringstream s;
   s << "#!/bin/bash\n"
