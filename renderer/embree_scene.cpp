@@ -1,5 +1,7 @@
 #include "renderer/embree_scene.h"
 
+#include <cmath>
+
 #include <pmmintrin.h>
 #include <xmmintrin.h>
 
@@ -62,7 +64,20 @@ void EmbreeScene::build(const std::vector<SceneObject>& objects) {
   rtcCommitScene(scene_);
 }
 
+namespace {
+// Embree asserts (aborts) on a ray it cannot trace: a non-finite origin or direction, or an origin
+// beyond about 1.8e18. Scene values that are each valid can combine into one (an aperture of 1e30 m,
+// a chain of large transforms), so every ray is checked here, where all of them pass, and such a
+// ray misses. Six comparisons a ray.
+bool traceable(Vec3 o, Vec3 d) {
+  constexpr float kMax = 1e18f;
+  return std::abs(o.x) < kMax && std::abs(o.y) < kMax && std::abs(o.z) < kMax && std::isfinite(d.x) && std::isfinite(d.y) &&
+         std::isfinite(d.z);
+}
+}  // namespace
+
 bool EmbreeScene::intersect(const Ray& r, SurfaceHit& h) const {
+  if (!traceable(r.o, r.d)) return false;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh;
@@ -105,6 +120,7 @@ bool EmbreeScene::intersect(const Ray& r, SurfaceHit& h) const {
 }
 
 bool EmbreeScene::occluded(Vec3 o, Vec3 d, float tmax, float time) const {
+  if (!traceable(o, d)) return false;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRay ray;
