@@ -97,8 +97,13 @@ Dataset open_dataset_dir(const std::string& ds) {
   d.info = read_json_file(info_path);
   if (d.info.value("schema", "") != kDatasetSchema)
     throw InputError(info_path + ": schema: expected \"" + std::string(kDatasetSchema) + "\"");
-  d.shards = d.info.value("shards", 1);
-  d.spec = dataset_spec_from_json(d.info["spec"], d.info.value("spec_file", ""));
+  const json& sh = d.info.contains("shards") ? d.info["shards"] : json();
+  if (!sh.is_number_integer() || sh.get<int64_t>() < 1 || sh.get<int64_t>() > 1000000)
+    throw InputError(info_path + ": shards: expected a whole number from 1 to 1000000");
+  d.shards = sh.get<int>();
+  if (!d.info.contains("spec_file") || !d.info["spec_file"].is_string() || !d.info.contains("spec"))
+    throw InputError(info_path + ": spec_file, spec: missing (not a dataset.json that sweep dataset plan wrote)");
+  d.spec = dataset_spec_from_json(d.info["spec"], d.info["spec_file"].get<std::string>());
   std::ifstream plan(ds + "/plan.jsonl");
   if (!plan) throw InputError(ds + "/plan.jsonl: cannot read");
   std::string line;
