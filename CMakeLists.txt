@@ -190,6 +190,16 @@ if(pybind11_FOUND)
     file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/python)
     file(CREATE_LINK ${CMAKE_SOURCE_DIR}/python/sweep_data ${CMAKE_BINARY_DIR}/python/sweep_data SYMBOLIC)
   endif()
+  # Installed where Debian's /usr/bin/python3 looks under the prefix (/usr/local/lib/python3.11/
+  # dist-packages is on its sys.path, as /usr/lib/python3.11/dist-packages), with a RUNPATH
+  # relative to that folder, so the install stays relocatable.
+  set(SWEEP_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages" CACHE STRING
+      "Where cmake --install puts the Python module `sweep` and the package sweep_data, relative to the prefix")
+  file(RELATIVE_PATH _py_to_lib /${SWEEP_PYTHON_INSTALL_DIR} /${CMAKE_INSTALL_LIBDIR})
+  set_target_properties(sweep_python PROPERTIES INSTALL_RPATH "\$ORIGIN/${_py_to_lib}")
+  install(TARGETS sweep_python LIBRARY DESTINATION ${SWEEP_PYTHON_INSTALL_DIR})
+  install(DIRECTORY python/sweep_data DESTINATION ${SWEEP_PYTHON_INSTALL_DIR} PATTERN "__pycache__" EXCLUDE)
+  target_compile_definitions(sweep_tests PRIVATE SWEEP_PYTHON_INSTALL_DIR="${SWEEP_PYTHON_INSTALL_DIR}")
 else()
   message(STATUS "pybind11 not found (Debian: pybind11-dev): the Python module is not built")
 endif()

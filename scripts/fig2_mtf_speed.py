@@ -6,7 +6,6 @@ Plots the T → ∞ closed forms and the continuous finite-exposure OTF (`sweep 
 all as |OTF|²·w²|f|²/A² (the disc's peak is 1, the bowl's plateau π²/16). Writes
 fig2_mtf_speed.png and .csv into $OUT (default out/figures/).
 """
-import json
 import math
 import os
 
@@ -15,14 +14,13 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from sweep_common import COLOURS, figure_style, out_dir, run_sweep, save_figure
+from sweep_common import COLOURS, figure_style, out_dir, save_figure, sweep_module
 
 A, W, F = 100.0, 1.0, 0.1
 
 
 def curves(bokeh, T):
-    j = json.loads(run_sweep("mtf", "--bokeh", bokeh, "--A", A, "--w", W, "--T", T, "--S", T, "--M", 100,
-                             "--f", F, "--json", capture=True))
+    j = sweep_module().mtf(bokeh=bokeh, A=A, w=W, T=T, S=T, M=100, f=F)
     c = j["curves"][0]  # s = 0
     scale = W * W * F * F / (A * A)
     return c["m_par"], [v * scale for v in c["mtf2"]], [v * scale for v in c.get("mtf2_closed_form", [])]

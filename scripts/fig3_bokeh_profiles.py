@@ -1,9 +1,9 @@
 #!/usr/bin/python3
 """Fig. 3: radial profiles of the bokehs disc, bowl and clipped bowl (α = ½).
 
-Each profile is measured from `sweep psf` with a near-instantaneous exposure (T = 1e-4 s, s = 1:
-a single bokeh of diameter A = 200 px, area-integrated per pixel), scaled to transmittance by the
-bokeh's area and efficiency from the EXR header's parameters: τ(r) = value · π(A/2)² · η. The
+Each profile is measured from `sweep.psf` (the module's `sweep psf`) with a near-instantaneous
+exposure (T = 1e-4 s, s = 1: a single bokeh of diameter A = 200 px, area-integrated per pixel),
+scaled to transmittance by the bokeh's area and efficiency: τ(r) = value · π(A/2)² · η. The
 paper's formulas are drawn dashed on top of the measured per-pixel histograms (pale steps).
 Writes fig3_bokeh_profiles.png and .csv into $OUT.
 """
@@ -16,7 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from sweep_common import COLOURS, LABELS, figure_style, out_dir, read_exr_y, run_sweep, save_figure
+from sweep_common import COLOURS, LABELS, figure_style, out_dir, save_figure, sweep_module
 
 A, SIZE = 200.0, 221
 EFFICIENCY = {"disc": 1.0, "bowl": 1.0, "clipped_bowl": 0.4375}
@@ -39,9 +39,7 @@ def main():
     formula = {"disc": "R(|u|/A) = 1", "bowl": "B_A(u), Eq. 11", "clipped_bowl": "min{½ B_A, R}, Eq. 14"}
     for name in ("disc", "bowl", "clipped_bowl"):
         colour = COLOURS[name]
-        exr = os.path.join(out, "fig3_%s.exr" % name)
-        run_sweep("psf", "--bokeh", name, "--A", A, "--w", 1, "--T", 1e-4, "--s", 1, "--m", "0,0", "--size", SIZE, "-o", exr)
-        img = read_exr_y(exr)
+        img = sweep_module().psf(bokeh=name, A=A, w=1, T=1e-4, s=1, m=(0, 0), size=SIZE).astype(np.float64)
         c = SIZE // 2
         row = img[c, c:]
         r = np.arange(len(row)) / (A / 2)
@@ -54,7 +52,6 @@ def main():
         ax.plot(rr, analytic(name, rr), ls=(0, (4, 2)), color=colour, lw=1.6, zorder=4,
                 label="%s: theory %s" % (LABELS[name], formula[name]))
         rows += [(name, a, b, float(analytic(name, np.array(a)))) for a, b in zip(r, tau)]
-        os.remove(exr)
     ax.axvline(1, color="0.5", lw=0.8, ls=":", zorder=0)
     ax.annotate("B_A(u) = A / (2√(A² − 4|u|²))\nis singular at the rim |u| = A/2", xy=(0.995, 1.9), xytext=(0.5, 1.9),
                 fontsize=9, va="center",

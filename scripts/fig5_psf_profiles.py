@@ -17,10 +17,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from sweep_common import COLOURS, LABELS, figure_style, out_dir, read_exr_y, run_sweep, save_figure
+from sweep_common import COLOURS, LABELS, figure_style, out_dir, save_figure, sweep_module
 
 SIZE = 257
-M = "0,30"
+M = (0, 30)
 A, W, T, SPEED = 100.0, 1.0, 1.0, 30.0
 # Supports along the two profiles: at time t the bokeh is a disc of radius A·w·|t|/2 centred 30·t px
 # below the point, so the horizontal line through the centre ends at (T/2)·√((Aw/2)² − |m|²) and the
@@ -37,9 +37,7 @@ def main():
     rows = []
     for k, name in enumerate(("disc", "bowl", "clipped_bowl")):
         ax, axr = axes[0, k], axes[1, k]
-        exr = os.path.join(out, "fig5_%s.exr" % name)
-        run_sweep("psf", "--bokeh", name, "--A", 100, "--w", 1, "--T", 1, "--s", 0, "--m", M, "--size", SIZE, "-o", exr)
-        img = read_exr_y(exr)
+        img = sweep_module().psf(bokeh=name, A=100, w=1, T=1, s=0, m=M, size=SIZE).astype(np.float64)
         c = SIZE // 2
         x = np.arange(SIZE) - c
         vertical, horizontal = img[:, c], img[c, :]
@@ -63,7 +61,6 @@ def main():
         axr.plot(x, ratio, color=COLOURS[name], lw=1.8, marker="o", ms=2.5)
         axr.set_xlabel("offset from the PSF centre (px)")
         rows += [(name, int(a), float(v), float(h)) for a, v, h in zip(x, vertical, horizontal)]
-        os.remove(exr)
     axes[0, 0].set_xlim(-V_END - 15, V_END + 15)
     axes[1, 0].set_ylim(0.5, 3)
     axes[0, 0].set_ylabel("PSF (fraction of the energy per px)")

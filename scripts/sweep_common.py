@@ -1,12 +1,11 @@
-"""Helpers shared by the figure scripts: locating the sweep binary, running it, reading EXRs.
+"""Helpers shared by the figure scripts: locating the sweep binary and the `sweep` Python module,
+running the CLI, reading EXRs (through the module), figure style.
 
-Debian's numpy/matplotlib import only under /usr/bin/python3. EXRs are read by converting them to
-FITS with oiiotool (openimageio-tools, already a build dependency): a trivial float format.
+Debian's numpy/matplotlib import only under /usr/bin/python3, which the module is built for.
 """
 import os
 import subprocess
 import sys
-import tempfile
 
 import numpy as np
 
@@ -26,45 +25,32 @@ def run_sweep(*args, capture=False):
     return r.stdout if capture else None
 
 
-def read_fits(path):
-    """Single-image FITS as OIIO writes it: 80-byte header cards, big-endian float32 data at the end
-    of the file (OIIO does not pad its header to the standard 2880-byte blocks, so the data offset
-    is taken from the end)."""
-    with open(path, "rb") as f:
-        raw = f.read()
-    cards, pos = {}, 0
-    while True:
-        block = raw[pos:pos + 2880].decode("ascii")
-        pos += 2880
-        done = False
-        for i in range(0, 2880, 80):
-            card = block[i:i + 80]
-            key = card[:8].strip()
-            if key == "END":
-                done = True
-                break
-            if card[8:10] == "= ":
-                cards[key] = card[10:].split("/")[0].strip()
-        if done:
+def sweep_module():
+    """The compiled module `import sweep` (python/module.cpp), found as the CLI is: in $SWEEP_PYTHON (a
+    folder), beside $SWEEP's binary (build/python), in <repo>/build/python, in an install tree's
+    lib/python3.X/dist-packages (this script run from share/sweep/scripts), or on sys.path."""
+    if "sweep" in sys.modules:
+        return sys.modules["sweep"]
+    here_install = os.path.join(ROOT, os.pardir, os.pardir, "lib",
+                                "python%d.%d" % sys.version_info[:2], "dist-packages")
+    candidates = [os.environ.get("SWEEP_PYTHON"), os.path.join(os.path.dirname(sweep_binary()), "python"),
+                  os.path.join(ROOT, "build", "python"), os.path.normpath(here_install)]
+    for d in candidates:
+        if d and os.path.isdir(d) and d not in sys.path:
+            sys.path.insert(0, d)
             break
-    w, h, bitpix = int(cards["NAXIS1"]), int(cards["NAXIS2"]), int(cards["BITPIX"])
-    assert bitpix == -32, "expected float32 FITS"
-    data = np.frombuffer(raw, dtype=">f4", count=w * h, offset=len(raw) - 4 * w * h).reshape(h, w)
-    return data.astype(np.float64)
+    try:
+        import sweep
+    except ImportError as e:
+        sys.exit("the Python module `sweep` is not built or not found (%s); build it with scripts/setup "
+                 "(needs pybind11-dev) or set SWEEP_PYTHON to the folder that holds it" % e)
+    return sweep
 
 
 def read_exr_y(path):
-    """The Y channel of an EXR as a (rows, columns) array, top row first."""
-    with tempfile.TemporaryDirectory() as d:
-        fits = os.path.join(d, "y.fits")
-        subprocess.run(["oiiotool", path, "--ch", "Y", "-d", "float", "-o", fits], check=True)
-        img = read_fits(fits)
-    return img if FITS_TOP_ROW_FIRST else np.flipud(img)
-
-
-# OIIO's FITS writer stores rows bottom-up, as FITS convention has it (checked against a PSF whose
-# sharp end lies below the centre).
-FITS_TOP_ROW_FIRST = False
+    """The Y channel of an EXR as a (rows, columns) float64 array, top row first."""
+    img = sweep_module().read_exr(path)
+    return np.asarray(img[:, :, img.channels.index("Y")], dtype=np.float64)
 
 
 def out_dir(default=os.path.join("out", "figures")):  # out/ is git-ignored

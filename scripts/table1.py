@@ -9,13 +9,13 @@ import json
 import os
 import subprocess
 
-from sweep_common import HERE, out_dir, run_sweep
+from sweep_common import HERE, out_dir, sweep_module
 
 
 def main():
     out = out_dir()
-    text = run_sweep("mtf", "--table1", "--json", capture=True)
-    t = json.loads(text)
+    t = sweep_module().table1()
+    text = json.dumps(t, indent=2) + "\n"
     with open(os.path.join(out, "table1.json"), "w") as f:
         f.write(text)
     with open(os.path.join(out, "table1.csv"), "w", newline="") as f:

@@ -195,3 +195,39 @@ TEST_CASE("install: an external ring-bokeh plugin builds against the package, pa
   CHECK(dup.out.find("registers bokeh \"ring\", a name that already exists") != std::string::npos);
   fs::remove_all(dir);
 }
+
+#ifdef SWEEP_PYTHON_INSTALL_DIR
+TEST_CASE("install: the installed Python module imports from the prefix alone, renders, and reads datasets", "[install]") {
+  std::string dir = test::temp_dir("install_python");
+  std::string prefix = install(dir);
+  const std::string site = prefix + "/" SWEEP_PYTHON_INSTALL_DIR;
+  REQUIRE(fs::is_directory(site + "/sweep_data"));
+  bool found_module = false;
+  for (auto& e : fs::directory_iterator(site))
+    if (e.path().filename().string().rfind("sweep.", 0) == 0 && e.path().extension() == ".so") {
+      found_module = true;
+      INFO(e.path());
+      CHECK_FALSE(contains_bytes(e.path(), SWEEP_SOURCE_DIR));  // RUNPATH $ORIGIN-relative
+    }
+  REQUIRE(found_module);
+  // The module finds libsweep.so, the OIIO module and share/sweep through the prefix only: a scene
+  // from the installed data renders (a 16x16 crop of the Cornell box at 4 spp is lit), the PSF is
+  // unit-sum, and the dataset reader comes with it. A wrong RUNPATH or data path fails the import
+  // or the load.
+  std::ofstream(dir + "/check.py") << R"(import numpy as np, sweep, sweep_data
+s = sweep.load_scene(")" << prefix << R"(/share/sweep/scenes/cornell.json", overrides=["film.resolution=[16,16]"])
+img = sweep.render(s, spp=4, threads=1)
+assert img.array.shape == (16, 16, len(img.channels)), img.array.shape
+assert float(np.asarray(img)[..., :3].mean()) > 0.01
+assert abs(float(sweep.psf(bokeh="bowl", size=65).sum()) - 1) < 1e-5
+assert sweep.open_dataset is sweep_data.open_dataset
+print("ok", sweep.__file__)
+)";
+  auto [r, hidden] = without_source_tree("cd '" + dir + "' && PYTHONPATH='" + site + "' /usr/bin/python3 check.py");
+  if (!hidden) WARN("could not hide the source tree (needs root and unshare); ran with it visible");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  CHECK(r.out.find("ok " + site) != std::string::npos);
+  fs::remove_all(dir);
+}
+#endif
