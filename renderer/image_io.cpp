@@ -1,6 +1,7 @@
 #include "renderer/image_io.h"
 
 
+#include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -118,6 +119,13 @@ AtomicOutput::~AtomicOutput() {
 }
 
 void AtomicOutput::commit() {
+  // Data the kernel has accepted may still fail to reach the disk (delayed allocation on a full
+  // disk, an I/O error): fsync reports it while the old file is still in place.
+  int fd = ::open(temp_.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw InputError(final_ + ": cannot write output: " + std::strerror(errno));
+  int rc = ::fsync(fd), e = errno;
+  ::close(fd);
+  if (rc != 0 && e != EINVAL && e != EROFS) throw InputError(final_ + ": cannot write output: " + std::strerror(e));
   std::error_code ec;
   fs::rename(temp_, final_, ec);
   if (ec) throw InputError(final_ + ": cannot write output: " + ec.message());
@@ -235,7 +243,7 @@ void add_exr_metadata(Imf::Header& header, const nlohmann::json& md) {
 
 struct OiioModule {
   bool (*read)(const char*, Image*, std::string*) = nullptr;
-  bool (*write_rgb8)(const char*, int, int, const unsigned char*, std::string*) = nullptr;
+  bool (*encode_rgb8)(const char*, int, int, const unsigned char*, std::vector<unsigned char>*, std::string*) = nullptr;
   bool (*render_text)(unsigned char*, int, int, int, int, const char*, int, const float*) = nullptr;  // optional
   bool (*probe)(const char*, int*, int*, int*, std::string*) = nullptr;
 };
@@ -249,10 +257,11 @@ const OiioModule& oiio() {
       if (void* h = dlopen(c.c_str(), RTLD_NOW | RTLD_LOCAL)) {
         OiioModule r;
         r.read = (bool (*)(const char*, Image*, std::string*))dlsym(h, "sweep_oiio_read");
-        r.write_rgb8 = (bool (*)(const char*, int, int, const unsigned char*, std::string*))dlsym(h, "sweep_oiio_write_rgb8");
+        r.encode_rgb8 = (bool (*)(const char*, int, int, const unsigned char*, std::vector<unsigned char>*, std::string*))dlsym(
+            h, "sweep_oiio_encode_rgb8");
         r.render_text = (bool (*)(unsigned char*, int, int, int, int, const char*, int, const float*))dlsym(h, "sweep_oiio_render_text");
         r.probe = (bool (*)(const char*, int*, int*, int*, std::string*))dlsym(h, "sweep_oiio_probe");
-        if (r.read && r.write_rgb8 && r.probe) return r;
+        if (r.read && r.encode_rgb8 && r.probe) return r;
       }
       const char* e = dlerror();
       errors += ' ';
@@ -326,6 +335,11 @@ Image read_scene_image(Params& p, const std::string& key) {
 
 void write_exr(const std::string& path, const Image& img, PixelType type) {
   AtomicOutput out(path);
+  write_exr_contents(out.temp_path(), img, type, path);
+  out.commit();
+}
+
+void write_exr_contents(const std::string& temp, const Image& img, PixelType type, const std::string& path) {
   try {
     Imf::Header header(img.width, img.height);
     header.compression() = Imf::ZIP_COMPRESSION;
@@ -367,13 +381,15 @@ void write_exr(const std::string& path, const Image& img, PixelType type) {
     if (add_alpha)
       fb.insert("A", half ? Imf::Slice(Imf::HALF, (char*)ones_half.data(), sizeof(Imath::half), 0)
                           : Imf::Slice(Imf::FLOAT, (char*)ones.data(), sizeof(float), 0));
-    Imf::OutputFile file(out.temp_path().c_str(), header);
+    Imf::OutputFile file(temp.c_str(), header);
     file.setFrameBuffer(fb);
     file.writePixels(img.height);
   } catch (const std::exception& e) {
-    throw InputError(path + ": cannot write EXR: " + e.what());
+    // OpenEXR's message names the file it opened, the temporary: name the user's file instead.
+    std::string why = e.what();
+    for (size_t k; (k = why.find(temp)) != std::string::npos;) why.replace(k, temp.size(), path);
+    throw InputError(path + ": cannot write EXR: " + why);
   }
-  out.commit();
 }
 
 static float srgb_encode(float v) {
@@ -414,16 +430,26 @@ std::vector<unsigned char> encode_srgb8(const Image& rgb, float exposure) {
   return px;
 }
 
-void write_rgb8(const std::string& path, int width, int height, const std::vector<unsigned char>& px) {
-  AtomicOutput out(path);
+std::vector<unsigned char> encode_rgb8(const std::string& path, int width, int height, const std::vector<unsigned char>& px) {
+  std::vector<unsigned char> bytes;
   std::string err;
-  if (!oiio().write_rgb8(out.temp_path().c_str(), width, height, px.data(), &err))
+  if (!oiio().encode_rgb8(path.c_str(), width, height, px.data(), &bytes, &err))
     throw InputError(path + ": cannot write PNG: " + err);
-  out.commit();
+  return bytes;
+}
+
+void write_rgb8(const std::string& path, int width, int height, const std::vector<unsigned char>& px) {
+  auto bytes = encode_rgb8(path, width, height, px);
+  write_bytes_file(path, bytes.data(), bytes.size());
+}
+
+std::vector<unsigned char> encode_png_preview(const std::string& path, const Image& rgb, float exposure) {
+  return encode_rgb8(path, rgb.width, rgb.height, encode_srgb8(rgb, exposure));
 }
 
 void write_png_preview(const std::string& path, const Image& rgb, float exposure) {
-  write_rgb8(path, rgb.width, rgb.height, encode_srgb8(rgb, exposure));
+  auto bytes = encode_png_preview(path, rgb, exposure);
+  write_bytes_file(path, bytes.data(), bytes.size());
 }
 
 bool draw_text(std::vector<unsigned char>& px, int width, int height, int x, int y, const std::string& text, int size,
@@ -432,13 +458,33 @@ bool draw_text(std::vector<unsigned char>& px, int width, int height, int x, int
   return fn && fn(px.data(), width, height, x, y, text.c_str(), size, colour);
 }
 
-void write_text_file(const std::string& path, const std::string& text) {
+void write_file_contents(const std::string& file, const void* data, size_t size, const std::string& path) {
+  int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) throw InputError(path + ": cannot write: " + std::strerror(errno));
+  const char* p = static_cast<const char*>(data);
+  size_t left = size;
+  while (left > 0) {
+    ssize_t n = ::write(fd, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      int e = n < 0 ? errno : ENOSPC;
+      ::close(fd);
+      throw InputError(path + ": cannot write: " + std::strerror(e));
+    }
+    p += n;
+    left -= size_t(n);
+  }
+  if (::close(fd) != 0) throw InputError(path + ": cannot write: " + std::strerror(errno));
+}
+
+void write_bytes_file(const std::string& path, const void* data, size_t size) {
   AtomicOutput out(path);
-  std::ofstream f(out.temp_path(), std::ios::binary);
-  f << text;
-  f.close();
-  if (!f) throw InputError(path + ": cannot write: " + std::strerror(errno));
-  out.commit();
+  write_file_contents(out.temp_path(), data, size, path);
+  out.commit();  // fsyncs before the rename
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  write_bytes_file(path, text.data(), text.size());
 }
 
 }  // namespace sweep

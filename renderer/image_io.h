@@ -48,9 +48,14 @@ class Params;
 Image read_scene_image(Params& p, const std::string& key);
 // EXR with the image's channels and metadata, ZIP compression.
 void write_exr(const std::string& path, const Image& img, PixelType type = PixelType::Float);
+// The same into `temp` (an AtomicOutput's temporary, not renamed here); errors name `path`.
+void write_exr_contents(const std::string& temp, const Image& img, PixelType type, const std::string& path);
 // 8-bit sRGB PNG preview of an RGB image: multiplied by 2^exposure, then the sRGB transfer curve,
 // clamped to [0,1] (no other tone curve, so a preview pixel equals the display-referred EXR value).
 void write_png_preview(const std::string& path, const Image& rgb, float exposure = 0.f);
+// That preview's file bytes (the format `path`'s extension names), encoded in memory: written with
+// write_file_contents, so a full disk is an error rather than a truncated file.
+std::vector<unsigned char> encode_png_preview(const std::string& path, const Image& rgb, float exposure = 0.f);
 // The same encoding into interleaved 8-bit RGB, and an atomic PNG (or JPEG, by extension) of such a
 // buffer: for figures composed in memory (the contact sheet of `sweep compare`).
 std::vector<unsigned char> encode_srgb8(const Image& rgb, float exposure = 0.f);
@@ -91,7 +96,13 @@ class AtomicOutput {
   int slot_ = -1;  // its place in the signal handler's list of temporaries
 };
 
-// A text file (CSV, JSON) written through an AtomicOutput: complete or not there.
+// Writes `size` bytes to `file` (created or truncated), every write checked; errors name `path`.
+// Not atomic by itself: for an AtomicOutput's temporary.
+void write_file_contents(const std::string& file, const void* data, size_t size, const std::string& path);
+// A file written through an AtomicOutput with every write checked and fsync'd before the rename:
+// complete or not there (a full disk is an InputError, the old file intact).
+void write_bytes_file(const std::string& path, const void* data, size_t size);
+// A text file (CSV, JSON), as write_bytes_file.
 void write_text_file(const std::string& path, const std::string& text);
 
 }  // namespace sweep

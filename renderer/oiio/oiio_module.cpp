@@ -4,6 +4,7 @@
 // EXR files (render, psf, deconvolve, metrics, ...) never pay it.
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "renderer/image_io.h"
@@ -41,17 +42,29 @@ bool sweep_oiio_probe(const char* path, int* width, int* height, int* channels, 
   return true;
 }
 
-// Writes an 8-bit RGB image in the format the extension names (PNG for previews).
-bool sweep_oiio_write_rgb8(const char* path, int width, int height, const unsigned char* rgb, std::string* err) {
+// Encodes an 8-bit RGB image, in the format `name`'s extension names (PNG for previews), into
+// memory. The core writes the bytes itself: libpng's stdio writes do not report a full disk, so a
+// file OIIO wrote could be truncated with every call returning true.
+bool sweep_oiio_encode_rgb8(const char* name, int width, int height, const unsigned char* rgb,
+                            std::vector<unsigned char>* out, std::string* err) {
   OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
-  auto o = OIIO::ImageOutput::create(path);
-  if (!o || !o->open(path, spec)) {
+  auto o = OIIO::ImageOutput::create(name);
+  if (!o) {
     *err = OIIO::geterror();
     return false;
   }
+  if (!o->supports("ioproxy")) {
+    *err = std::string("OpenImageIO's ") + o->format_name() + " writer cannot write to memory";
+    return false;
+  }
+  OIIO::Filesystem::IOVecOutput vec(*out);
+  if (!o->set_ioproxy(&vec) || !o->open(name, spec)) {
+    *err = o->geterror();
+    return false;
+  }
   bool ok = o->write_image(OIIO::TypeDesc::UINT8, rgb);
+  ok = o->close() && ok;
   if (!ok) *err = o->geterror();
-  o->close();
   return ok;
 }
 
