@@ -16,7 +16,7 @@ float SigmoidPolynomial::max_value() const {
   return r;
 }
 
-SigmoidPolynomial rgb_to_sigmoid(Vec3 rgb) {
+SigmoidPolynomial rgb_to_sigmoid_table(Vec3 rgb) {
   float c[3] = {std::clamp(rgb.x, 0.f, 1.f), std::clamp(rgb.y, 0.f, 1.f), std::clamp(rgb.z, 0.f, 1.f)};
   if (c[0] == c[1] && c[1] == c[2]) {
     // Grey: a constant spectrum, S(c2) = v exactly.

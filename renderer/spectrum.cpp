@@ -37,11 +37,18 @@ class SigmoidSpectrum final : public Spectrum {
   // compiler will not vectorise the scalar form, whose clamp it turns into branches).
   SampledSpectrum sample(const SampledWavelengths& w) const override {
     static_assert(kNumWavelengths == 4);
-    __m128 t = _mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(w.lambda.data()), _mm_set1_ps(360.f)), _mm_set1_ps(1.f / 470.f));
-    __m128 x = _mm_add_ps(_mm_mul_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(p_.c0), t), _mm_set1_ps(p_.c1)), t), _mm_set1_ps(p_.c2));
-    x = _mm_min_ps(_mm_max_ps(x, _mm_set1_ps(-1e18f)), _mm_set1_ps(1e18f));
-    __m128 root = _mm_sqrt_ps(_mm_add_ps(_mm_set1_ps(1.f), _mm_mul_ps(x, x)));
-    __m128 y = _mm_add_ps(_mm_set1_ps(0.5f), _mm_div_ps(x, _mm_mul_ps(_mm_set1_ps(2.f), root)));
+    // The quadratic in double, as SigmoidPolynomial::operator() (AVX: four doubles), the rest in float.
+    __m256d t = _mm256_mul_pd(_mm256_sub_pd(_mm256_cvtps_pd(_mm_loadu_ps(w.lambda.data())), _mm256_set1_pd(360.0)),
+                              _mm256_set1_pd(1.0 / 470.0));
+    __m256d xd = _mm256_add_pd(
+        _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(p_.c0), t), _mm256_set1_pd(p_.c1)), t),
+        _mm256_set1_pd(p_.c2));
+    xd = _mm256_min_pd(_mm256_max_pd(xd, _mm256_set1_pd(-1e18)), _mm256_set1_pd(1e18));
+    __m128 x = _mm256_cvtpd_ps(xd);
+    __m128 r = _mm_sqrt_ps(_mm_add_ps(_mm_set1_ps(1.f), _mm_mul_ps(x, x)));
+    __m128 abs_x = _mm_andnot_ps(_mm_set1_ps(-0.f), x);
+    __m128 g = _mm_div_ps(_mm_set1_ps(0.5f), _mm_mul_ps(r, _mm_add_ps(r, abs_x)));
+    __m128 y = _mm_blendv_ps(g, _mm_sub_ps(_mm_set1_ps(1.f), g), _mm_cmpge_ps(x, _mm_setzero_ps()));
     SampledSpectrum s;
     _mm_storeu_ps(&s[0], _mm_mul_ps(y, _mm_set1_ps(scale_)));
     return s;
