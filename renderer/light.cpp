@@ -1,6 +1,7 @@
 #include "renderer/light.h"
 
 #include "renderer/image_io.h"
+#include "renderer/rgb2spec_refine.h"
 #include "renderer/rgb_to_spectrum.h"
 #include "renderer/sampling.h"
 #include "renderer/base/texture.h"
@@ -168,6 +169,7 @@ class ImageEnvironment final : public Light {
     int nc = img.nchannels();
     std::vector<float> lum(size_t(w_) * h_);
     px_.resize(size_t(w_) * h_);
+    std::vector<Vec3> bounded(px_.size(), Vec3{0, 0, 0});
     for (int y = 0; y < h_; ++y) {
       float sin_t = std::sin(kPi * (y + 0.5f) / h_);
       for (int x = 0; x < w_; ++x) {
@@ -177,11 +179,15 @@ class ImageEnvironment final : public Light {
         float m = std::max({rgb.x, rgb.y, rgb.z});
         Pixel& p = px_[size_t(y) * w_ + x];
         p.scale = 2 * m;
-        if (m > 0) p.poly = rgb_to_sigmoid(rgb / p.scale);
+        if (m > 0) bounded[size_t(y) * w_ + x] = rgb / p.scale;
         lum[size_t(y) * w_ + x] = (0.2126f * rgb.x + 0.7152f * rgb.y + 0.0722f * rgb.z) * sin_t;
         max_ = std::max(max_, m);
       }
     }
+    // Each distinct pixel value fitted exactly once (renderer/rgb2spec_refine.h).
+    std::vector<SigmoidPolynomial> polys = rgb_to_sigmoid_many(bounded);
+    for (size_t i = 0; i < px_.size(); ++i)
+      if (px_[i].scale > 0) px_[i].poly = polys[i];
     dist_ = Distribution2D(lum, w_, h_);
     d65_ = make_d65(1);
   }

@@ -11,6 +11,7 @@
 
 #include "renderer/color.h"
 #include "renderer/image_io.h"
+#include "renderer/rgb2spec_refine.h"
 #include "renderer/rgb_to_spectrum.h"
 #include "renderer/base/texture.h"
 
@@ -26,6 +27,7 @@ class ImageTexture final : public SpectrumTexture {
   ImageTexture(const Image& img, bool srgb, Wrap wrap, float scale, SpectrumKind kind)
       : w_(img.width), h_(img.height), wrap_(wrap) {
     texels_.resize(size_t(w_) * h_);
+    std::vector<Vec3> bounded(texels_.size(), Vec3{0, 0, 0});  // each texel's RGB in [0, 1]
     const int nc = img.nchannels();
     for (int y = 0; y < h_; ++y)
       for (int x = 0; x < w_; ++x) {
@@ -41,14 +43,18 @@ class ImageTexture final : public SpectrumTexture {
         if (kind == SpectrumKind::Albedo) {
           for (int c = 0; c < 3; ++c) rgb[c] = std::min(rgb[c], 1.f);
           t.scale = 1;
-          t.poly = rgb_to_sigmoid(rgb);
+          bounded[size_t(y) * w_ + x] = rgb;
           max_ = std::max(max_, std::min(m, 1.f));
         } else {
           t.scale = 2 * m;
-          if (m > 0) t.poly = rgb_to_sigmoid(rgb / t.scale);
+          if (m > 0) bounded[size_t(y) * w_ + x] = rgb / t.scale;
           max_ = std::max(max_, m);
         }
       }
+    // Each distinct texel value fitted exactly once (renderer/rgb2spec_refine.h).
+    std::vector<SigmoidPolynomial> polys = rgb_to_sigmoid_many(bounded);
+    for (size_t i = 0; i < texels_.size(); ++i)
+      if (kind == SpectrumKind::Albedo || texels_[i].scale > 0) texels_[i].poly = polys[i];
   }
 
   SampledSpectrum evaluate(const TextureContext& tc, const SampledWavelengths& w) const override {
