@@ -56,9 +56,11 @@ TEST_CASE("CIE 1931 tables integrate to their known sums", "[color]") {
 }
 
 TEST_CASE("RGB albedo round trip: upsampled, lit by D65, back to the same linear sRGB", "[color]") {
-  // Tolerance 0.01 per component: the table is fitted to CIELAB ΔE < 1e-3 at its nodes; between
-  // nodes the trilinear interpolation of coefficients (32³ table) adds up to ~0.005 in linear RGB,
-  // the 1 nm vs 5 nm quadrature another ~0.001. Out-of-gamut-ish saturated colours are the worst.
+  // Tolerance 5e-4 per component (was 0.01 with the table alone, whose trilinear interpolation
+  // erred by up to ~0.005): the exact fit (renderer/rgb2spec_refine.h) solves the film's own
+  // continuous integral to ~1e-5; this independent 1 nm trapezoid rule differs from that integral
+  // by < 1e-4, and white (1, 1, 1), the constant 1, comes back as the film's D65 white, which is
+  // 2.2e-4 low in blue against the sRGB matrix's white (test_rgb2spec_exact.cpp has the 1e-4 checks).
   const Vec3 cases[] = {{0.73f, 0.73f, 0.73f}, {0.63f, 0.065f, 0.05f}, {0.14f, 0.45f, 0.091f}, {0.1f, 0.2f, 0.7f},
                         {0.9f, 0.5f, 0.1f},    {0.02f, 0.02f, 0.3f},   {0.5f, 0.9f, 0.8f},    {0.33f, 0.12f, 0.61f},
                         {1.f, 1.f, 1.f},       {0.f, 0.f, 0.f},        {0.8f, 0.05f, 0.6f}};
@@ -68,17 +70,18 @@ TEST_CASE("RGB albedo round trip: upsampled, lit by D65, back to the same linear
     Vec3 back = xyz_to_rgb(ColorSpace::LinearSrgb, reflect_d65_xyz(*s));
     for (int k = 0; k < 3; ++k) {
       INFO("rgb " << rgb.x << "," << rgb.y << "," << rgb.z << " -> " << back.x << "," << back.y << "," << back.z);
-      CHECK(std::abs(back[k] - rgb[k]) < 0.01);
+      CHECK(std::abs(back[k] - rgb[k]) < 5e-4);
       worst = std::max(worst, double(std::abs(back[k] - rgb[k])));
     }
     // A reflectance spectrum stays within [0, 1].
     CHECK(s->max_value() <= 1.0f + 1e-6f);
   }
   WARN("worst round-trip error " << worst);
-  // Grey is represented exactly by a constant spectrum.
+  // Grey is all but constant: the film's D65 white (the CIE tables integrated) is 2.2e-4 low in
+  // blue and 0.5e-4 high in red against the sRGB matrix's white, so the spectrum that renders
+  // exactly as (v, v, v) tilts by a few 1e-4 across the range; a non-grey fit tilts by percents.
   auto g = make_rgb_albedo({0.3f, 0.3f, 0.3f});
-  CHECK(g->value(400) == Approx(0.3f).epsilon(1e-5));
-  CHECK(g->value(700) == Approx(0.3f).epsilon(1e-5));
+  for (float l : {360.f, 400.f, 550.f, 700.f, 830.f}) CHECK(g->value(l) == Approx(0.3f).epsilon(1e-3));
 }
 
 TEST_CASE("the build-time RGB-to-spectrum table matches a refit of one of its columns", "[color]") {
