@@ -19,9 +19,9 @@ namespace {
 
 // Nodes t = (λ − 360) / 470 and weights w·D65(λ)·M·(x̄, ȳ, z̄)(λ) / ∫ȳ of the film's integral, so
 // that film_srgb = Σ S(x(t)) · w_rgb. Two Gauss-Legendre points per 1 nm interval: exact for the
-// piecewise-quadratic D65 × CMF product times any cubic; the steepest sigmoid the fit produces
-// (|c| ≤ kMaxCoeff) changes over ~2 nm, where the rule is still good to < 1e-7 relative (the test
-// "film quadrature" checks it against a 12-point-per-nm rule on the float evaluation).
+// piecewise-quadratic D65 × CMF product times any cubic; inside the gamut the fitted coefficients
+// stay below ~270 (measured over a 64³ grid), whose steepest transitions span a few nm, where the
+// rule is good to ~1e-7 (the test "film quadrature" checks it against 36 points per nm).
 struct Quadrature {
   // Four nodes a block, so that the sum runs as AVX2 vectors of four doubles; the node count
   // (940) is a multiple of four. Structure of arrays within a block.
@@ -178,7 +178,9 @@ SigmoidFit fit_sigmoid_exact(Vec3 rgb) {
   };
   double J[3][3], F[3];
   double err = residual(c, J, F);
-  for (int it = 0; it < 40 && err > 1e-18; ++it) {
+  // Until every channel is within ~1e-7 of its target (the float evaluation of S in the renderer
+  // cannot do better); Newton from the table's start takes two or three steps.
+  for (int it = 0; it < 40 && err > 1e-14; ++it) {
     double b[3] = {-F[0], -F[1], -F[2]}, d[3];
     if (!solve3(J, b, d)) break;
     // Backtracking: a full Newton step from a poor start can overshoot into the sigmoid's
@@ -201,10 +203,10 @@ SigmoidFit fit_sigmoid_exact(Vec3 rgb) {
     fit.iterations = it + 1;
     if (!accepted) break;
   }
+  // The coefficients are kept in double, so F is the residual of exactly what the renderer gets.
   fit.poly = {c[0], c[1], c[2]};
-  auto back = film_srgb_of_sigmoid({fit.poly.c0, fit.poly.c1, fit.poly.c2});
   for (int k = 0; k < 3; ++k)
-    fit.max_rel_error = std::max(fit.max_rel_error, target[k] > 0 ? std::abs(back[k] / target[k] - 1) : inf);
+    fit.max_rel_error = std::max(fit.max_rel_error, target[k] > 0 ? std::abs(F[k] / target[k]) : inf);
   return fit;
 }
 

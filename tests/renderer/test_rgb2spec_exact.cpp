@@ -47,19 +47,21 @@ std::array<double, 3> emitter_through_film(Vec3 rgb) { return through_film(*make
 
 }  // namespace
 
-TEST_CASE("film quadrature: the fit's integral equals a 12-point-per-nm rule on the float evaluation", "[color]") {
+TEST_CASE("film quadrature: the fit's integral equals a 36-point-per-nm rule on the float evaluation", "[color]") {
   // The fit integrates in double with 2 Gauss-Legendre points per nm; the renderer evaluates the
-  // float-rounded polynomial. Both must give the same RGB to 2e-6 relative (float rounding of the
-  // coefficients and of S itself is ~1e-7), for gentle and for the steepest fitted spectra (a
-  // saturated blue's coefficients run to the hundreds). A quadrature that missed the 5 nm kinks of
-  // the tables, or the wrong normalisation, errs by 1e-4 and more.
+  // polynomial in float at float wavelengths (here: 12 intervals of 3 points per nm). Both must give the same RGB to 2e-6 relative (float
+  // rounding of S is ~1e-7), for gentle and for the steepest fitted spectra (a saturated colour's
+  // coefficients run to the hundreds).
   for (Vec3 rgb : {Vec3{0.5f, 0.35f, 0.12f}, Vec3{0.63f, 0.065f, 0.05f}, Vec3{0.02f, 0.02f, 0.9f},
-                   Vec3{0.9f, 0.9f, 0.01f}, Vec3{0.3f, 0.3f, 0.3f}}) {
+                   Vec3{0.9f, 0.9f, 0.01f}, Vec3{0.3f, 0.3f, 0.3f}, Vec3{0.00105f, 0.73f, 0.0755f}}) {
     SigmoidPolynomial p = rgb_to_sigmoid(rgb);
     auto a = film_srgb_of_sigmoid({p.c0, p.c1, p.c2});
     auto b = film_srgb_of_polynomial(p, 12);
     INFO("rgb " << rgb.x << "," << rgb.y << "," << rgb.z << " coefficients " << p.c0 << " " << p.c1 << " " << p.c2);
-    for (int k = 0; k < 3; ++k) CHECK(std::abs(a[k] / b[k] - 1) < 2e-6);
+    // Plus 1e-8 of the largest channel: a channel 1e-3 of the others is their difference and
+    // inherits their float rounding.
+    double mx = std::max({b[0], b[1], b[2]});
+    for (int k = 0; k < 3; ++k) CHECK(std::abs(a[k] - b[k]) < 2e-6 * b[k] + 1e-8 * mx);
   }
 }
 
