@@ -75,8 +75,10 @@ const Quadrature& quadrature() {
   return q;
 }
 
-// A bound on the coefficients: the steepest sigmoid the quadrature must resolve (|c| = 2000 puts a
-// transition ~0.2 nm wide at most; fits that need more are at the gamut boundary, not inside it).
+// A bound on the coefficients, so that a value the sigmoid cannot reach (a channel at 0) does not
+// drive them without limit. Inside the gamut the fits stay below ~270, whose transitions the 1 nm
+// rule resolves; near 2000 a transition is ~0.2 nm wide and the rule is no longer exact, but only
+// boundary values get there.
 constexpr double kMaxCoeff = 2000;
 
 bool solve3(double A[3][3], const double b[3], double x[3]) {
