@@ -1,4 +1,4 @@
-// `sweep info SCENE.json [--set PATH=VALUE ...]`: what the scene resolves to, as JSON on stdout;
+// `sweep info SCENE.json|SCENE.pbrt [--set PATH=VALUE ...]`: what the scene resolves to, as JSON on stdout;
 // on stderr one warning line per object outside the focus sweep's depth or motion range.
 #include <iostream>
 
@@ -15,7 +15,7 @@ struct Opts {
 
 CommandRegistration reg("info", "Print what a scene resolves to (camera, lights, objects, motion) as JSON", [](CLI::App& app) {
   auto o = std::make_shared<Opts>();
-  app.add_option("scene", o->scene, "Scene file (JSON)")->required();
+  app.add_option("scene", o->scene, "Scene file (JSON, or pbrt-v4 .pbrt imported in memory)")->required();
   app.add_option("--set", o->sets, "Override a scene value by its JSON path")->take_all();
   return [o]() {
     auto scene = load_scene(o->scene, o->sets);

@@ -1,4 +1,4 @@
-// `sweep render SCENE.json -o OUT.exr [--spp N] [--seed S] [--threads K] [--set PATH=VALUE ...]
+// `sweep render SCENE.json|SCENE.pbrt -o OUT.exr [--spp N] [--seed S] [--threads K] [--set PATH=VALUE ...]
 //  [--quiet] [--preview PNG | --no-preview] [--preview-exposure EV]`
 // Renders a scene to EXR (written to a temporary name, renamed when complete) and, unless told not
 // to, an sRGB PNG preview beside it (OUT.png).
@@ -75,7 +75,7 @@ int run(const Opts& o) {
 
 CommandRegistration reg("render", "Render a scene file to EXR (and a PNG preview)", [](CLI::App& app) {
   auto o = std::make_shared<Opts>();
-  app.add_option("scene", o->scene, "Scene file (JSON)")->required();
+  app.add_option("scene", o->scene, "Scene file (JSON, or pbrt-v4 .pbrt imported in memory)")->required();
   app.add_option("-o,--output", o->output, "Output EXR")->required();
   app.add_option("--spp", o->spp, "Samples per pixel (overrides the scene)")->check(in_range(1, 1 << 30))->default_str("scene");
   app.add_option("--seed", o->seed, "Sampler seed (overrides the scene)")->check(in_range(0, kMaxSeed))->default_str("scene");

@@ -8,6 +8,7 @@
 #include "renderer/base/film.h"
 #include "renderer/base/integrator.h"
 #include "renderer/input_file.h"
+#include "renderer/pbrt/translate.h"
 #include "renderer/plugin_loader.h"
 #include "renderer/scene.h"
 
@@ -120,7 +121,11 @@ void apply_override(json& scene, const std::string& assignment, const std::strin
 }
 
 std::unique_ptr<Scene> load_scene(const std::string& path, const std::vector<std::string>& overrides) {
-  json j = parse_json_input(read_text_input(path, "scene file"), path);
+  // A pbrt-v4 scene is translated in memory: the JSON loader below stays the one validator, and
+  // relative paths in the translation are relative to the pbrt file's folder, as `file` is.
+  json j = pbrt::is_pbrt_path(path)
+               ? pbrt::import_pbrt(path, {std::filesystem::path(path).parent_path().string(), false}).scene
+               : parse_json_input(read_text_input(path, "scene file"), path);
   for (auto& o : overrides) apply_override(j, o, path);
   return load_scene_json(std::move(j), path);
 }

@@ -1,0 +1,42 @@
+// `sweep import SCENE.pbrt -o SCENE.json [--report] [--strict]`: translates a pbrt-v4 scene into a
+// Sweep JSON scene (renderer/pbrt/, docs/pbrt-import.md). The translation is checked by loading
+// it as `sweep render` would before anything is written, and the JSON is written atomically, so a
+// bad scene leaves no output. --report prints every directive and parameter met (translated,
+// approximated and how, ignored) on stdout; --strict refuses anything not translated exactly.
+#include <filesystem>
+#include <iostream>
+
+#include "cli/command.h"
+#include "renderer/api.h"
+#include "renderer/image_io.h"
+#include "renderer/pbrt/translate.h"
+
+namespace sweep {
+namespace {
+
+struct Opts {
+  std::string scene, output;
+  bool report = false, strict = false;
+};
+
+CommandRegistration reg("import", "Translate a pbrt-v4 scene (.pbrt) into a Sweep JSON scene", [](CLI::App& app) {
+  auto o = std::make_shared<Opts>();
+  app.add_option("scene", o->scene, "pbrt-v4 scene file")->required();
+  app.add_option("-o,--output", o->output, "Sweep scene to write (.json)")->required();
+  app.add_flag("--report", o->report, "Print what became of every directive and parameter");
+  app.add_flag("--strict", o->strict, "Refuse anything approximated or ignored");
+  return [o]() {
+    require_output_directory(o->output, "--output");
+    if (std::filesystem::path(o->output).extension() != ".json") throw InputError(o->output + ": output must be a .json file");
+    std::string folder = std::filesystem::path(o->output).parent_path().string();
+    pbrt::ImportResult r = pbrt::import_pbrt(o->scene, {folder.empty() ? "." : folder, o->strict});
+    // The loader validates the translation (paths resolve against the output's folder).
+    load_scene_json(r.scene, o->output, {});
+    write_text_file(o->output, r.scene.dump(1) + "\n");
+    if (o->report) std::cout << pbrt::format_report(r.report);
+    return kExitOk;
+  };
+});
+
+}  // namespace
+}  // namespace sweep

@@ -1,0 +1,112 @@
+#include "renderer/pbrt/lexer.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+#include "renderer/error.h"
+
+namespace sweep::pbrt {
+
+void fail_at(const Loc& at, const std::string& message) { throw InputError(at.str() + ": " + message); }
+
+char Lexer::advance() {
+  char c = text_[pos_++];
+  if (c == '\n') {
+    ++at_.line;
+    at_.col = 1;
+  } else {
+    ++at_.col;
+  }
+  return c;
+}
+
+void Lexer::skip_space_and_comments() {
+  while (pos_ < text_.size()) {
+    char c = text_[pos_];
+    if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v') {
+      advance();
+    } else if (c == '#') {
+      while (pos_ < text_.size() && text_[pos_] != '\n') advance();
+    } else {
+      return;
+    }
+  }
+}
+
+Token Lexer::peek() {
+  if (!have_peek_) {
+    peeked_ = next();
+    have_peek_ = true;
+  }
+  return peeked_;
+}
+
+Token Lexer::next() {
+  if (have_peek_) {
+    have_peek_ = false;
+    return std::move(peeked_);
+  }
+  skip_space_and_comments();
+  Token t;
+  t.loc = at_;
+  if (pos_ >= text_.size()) return t;  // End
+  char c = text_[pos_];
+  if (c == '[' || c == ']') {
+    advance();
+    t.kind = c == '[' ? TokenKind::LBracket : TokenKind::RBracket;
+    t.text = std::string(1, c);
+    return t;
+  }
+  if (c == '"') {
+    advance();
+    t.kind = TokenKind::String;
+    for (;;) {
+      if (pos_ >= text_.size()) fail_at(t.loc, "unterminated string");
+      Loc here = at_;
+      char s = advance();
+      if (s == '"') break;
+      if (s == '\n') fail_at(t.loc, "newline inside a string");
+      if (s == '\\') {
+        if (pos_ >= text_.size()) fail_at(t.loc, "unterminated string");
+        char e = advance();
+        switch (e) {
+          case 'b': s = '\b'; break;
+          case 'f': s = '\f'; break;
+          case 'n': s = '\n'; break;
+          case 'r': s = '\r'; break;
+          case 't': s = '\t'; break;
+          case '\\': s = '\\'; break;
+          case '\'': s = '\''; break;
+          case '"': s = '"'; break;
+          default: fail_at(here, std::string("unknown escape sequence \\") + (e >= 32 && e < 127 ? std::string(1, e) : "?"));
+        }
+      }
+      t.text += s;
+    }
+    return t;
+  }
+  t.kind = TokenKind::Word;
+  while (pos_ < text_.size()) {
+    char w = text_[pos_];
+    if (w == ' ' || w == '\t' || w == '\n' || w == '\r' || w == '\f' || w == '\v' || w == '"' || w == '[' ||
+        w == ']' || w == '#')
+      break;
+    t.text += advance();
+  }
+  return t;
+}
+
+double parse_number(const Token& t) {
+  if (t.kind != TokenKind::Word || t.text.empty()) fail_at(t.loc, "expected a number, got " + (t.kind == TokenKind::End ? std::string("the end of the file") : "\"" + t.text + "\""));
+  const char* s = t.text.c_str();
+  char* end = nullptr;
+  errno = 0;
+  double v = std::strtod(s, &end);
+  if (end != s + t.text.size()) fail_at(t.loc, "expected a number, got \"" + t.text + "\"");
+  // strtod accepts "inf" and "nan" and returns HUGE_VAL for 1e400: none is a scene value.
+  if (!std::isfinite(v) || (errno == ERANGE && std::fabs(v) > 1)) fail_at(t.loc, "number " + t.text + " out of range");
+  return v;
+}
+
+}  // namespace sweep::pbrt
