@@ -97,15 +97,34 @@ Token Lexer::next() {
   return t;
 }
 
+// A token as quoted in a message: at most 40 characters, so a hostile token cannot make a message
+// megabytes long.
+// (Built by appends: GCC 12's -Wrestrict misreads operator+ chains here, PR 105329.)
+std::string shown(const std::string& s) {
+  if (s.size() <= 40) return s;
+  std::string r = s.substr(0, 37);
+  r.append("...");
+  return r;
+}
+
+namespace {
+std::string quoted(const std::string& s) {
+  std::string r(1, '"');
+  r.append(shown(s));
+  r.push_back('"');
+  return r;
+}
+}  // namespace
+
 double parse_number(const Token& t) {
-  if (t.kind != TokenKind::Word || t.text.empty()) fail_at(t.loc, "expected a number, got " + (t.kind == TokenKind::End ? std::string("the end of the file") : "\"" + t.text + "\""));
+  if (t.kind != TokenKind::Word || t.text.empty()) fail_at(t.loc, "expected a number, got " + (t.kind == TokenKind::End ? std::string("the end of the file") : quoted(t.text)));
   const char* s = t.text.c_str();
   char* end = nullptr;
   errno = 0;
   double v = std::strtod(s, &end);
-  if (end != s + t.text.size()) fail_at(t.loc, "expected a number, got \"" + t.text + "\"");
+  if (end != s + t.text.size()) fail_at(t.loc, "expected a number, got " + quoted(t.text));
   // strtod accepts "inf" and "nan" and returns HUGE_VAL for 1e400: none is a scene value.
-  if (!std::isfinite(v) || (errno == ERANGE && std::fabs(v) > 1)) fail_at(t.loc, "number " + t.text + " out of range");
+  if (!std::isfinite(v) || (errno == ERANGE && std::fabs(v) > 1)) fail_at(t.loc, "number " + shown(t.text) + " out of range");
   return v;
 }
 

@@ -47,5 +47,7 @@ class Lexer {
 // A number token as pbrt reads it, or an error at `t` ("expected a number", "out of range": 1e400
 // is refused rather than read as infinity).
 double parse_number(const Token& t);
+// A token's text cut to 40 characters for messages.
+std::string shown(const std::string& s);
 
 }  // namespace sweep::pbrt

@@ -67,8 +67,13 @@ bool param_type(const std::string& t, ValueKind& kind, int& arity) {
 std::string describe(const Token& t) {
   switch (t.kind) {
     case TokenKind::End: return "the end of the file";
-    case TokenKind::String: return "\"" + t.text + "\"";
-    default: return t.text;
+    case TokenKind::String: {
+      std::string r(1, '"');  // appends: GCC 12's -Wrestrict misreads operator+ here (PR 105329)
+      r.append(shown(t.text));
+      r.push_back('"');
+      return r;
+    }
+    default: return shown(t.text);
   }
 }
 
@@ -105,7 +110,7 @@ class Parser {
       if (t.kind == TokenKind::End) return;
       if (t.kind != TokenKind::Word) fail_at(t.loc, "expected a directive, got " + describe(t));
       auto it = directive_shapes().find(t.text);
-      if (it == directive_shapes().end()) fail_at(t.loc, "unknown directive " + t.text);
+      if (it == directive_shapes().end()) fail_at(t.loc, "unknown directive " + shown(t.text));
       const Shape& sh = it->second;
       Directive d;
       d.name = t.text;
@@ -165,12 +170,12 @@ class Parser {
           cur += c;
         }
       }
-      if (words.size() != 2) fail_at(decl.loc, "expected a parameter declaration \"type name\", got \"" + decl.text + "\"");
+      if (words.size() != 2) fail_at(decl.loc, "expected a parameter declaration \"type name\", got \"" + shown(decl.text) + "\"");
       p.type = words[0];
       p.name = words[1];
       ValueKind kind;
       int arity;
-      if (!param_type(p.type, kind, arity)) fail_at(decl.loc, "unknown parameter type \"" + p.type + "\"");
+      if (!param_type(p.type, kind, arity)) fail_at(decl.loc, "unknown parameter type \"" + shown(p.type) + "\"");
       std::vector<Token> vals;
       Token v = lx.next();
       if (v.kind == TokenKind::LBracket) {
