@@ -14,6 +14,10 @@ blocks the z-score of each block mean, (A − pbrt) / σ with σ² = 2 σ_A,bloc
 --light (the emitter, seen directly: pbrt's Gaussian filter differs from Sweep's there, see
 docs/pbrt-import.md) are left out. Exit status 0 when the means agree within 0.25 % per channel
 and at most 1 % of the kept blocks have |z| > 3.5 (expected ≈ 0.05 % for Gaussian noise).
+
+The same statistics are printed a second time with Sweep's image divided, per channel, by the ratio
+of the two renderers' emitters as seen directly (the light's interior pixels, 2 px in from its
+edge): what is left once the RGB-to-spectrum upsampling of the light (issue #16) is divided out.
 """
 import argparse
 import sys
@@ -47,6 +51,23 @@ def main():
     print("mean RGB  sweep %.5f %.5f %.5f" % tuple(ms))
     print("mean RGB  pbrt  %.5f %.5f %.5f" % tuple(mp))
     print("relative difference %+.3f %% %+.3f %% %+.3f %%" % tuple(100 * rel))
+    light = p.sum(axis=2) > 3 * o.light
+    inner = light.copy()
+    for dy in range(-2, 3):
+        for dx in range(-2, 3):
+            inner &= np.roll(np.roll(light, dy, 0), dx, 1)
+    emitter = s[inner].mean(axis=0) / p[inner].mean(axis=0)
+    print("emitter seen directly (%d px): sweep %.4f %.4f %.4f, pbrt %.4f %.4f %.4f, ratio %+.3f %% %+.3f %% %+.3f %%"
+          % ((inner.sum(),) + tuple(s[inner].mean(axis=0)) + tuple(p[inner].mean(axis=0)) + tuple(100 * (emitter - 1))))
+    ok = blocks_check(s, a, b, p, o, rel, "as rendered")
+    rel_c = ms / emitter / mp - 1
+    print("divided by the emitter ratio: relative difference %+.3f %% %+.3f %% %+.3f %%" % tuple(100 * rel_c))
+    blocks_check(s / emitter, a / emitter, b / emitter, p, o, rel_c, "divided by the emitter ratio")
+    print("PASS" if ok else "FAIL")
+    return 0 if ok else 1
+
+
+def blocks_check(s, a, b, p, o, rel, label):
     k = o.block
     h, w = p.shape[0] // k, p.shape[1] // k
 
@@ -67,13 +88,11 @@ def main():
     keep = ~near
     zk = z[keep]
     frac = (np.abs(zk) > 3.5).mean(axis=0)
-    print(f"{k}x{k} blocks: {keep.sum()} of {keep.size} kept (left out: next to the light)")
-    print("block z-scores: rms %.2f %.2f %.2f, |z| > 3.5 in %.2f %% %.2f %% %.2f %% of blocks"
+    print(f"  {label}: {k}x{k} blocks, {keep.sum()} of {keep.size} kept (left out: next to the light)")
+    print("  block z-scores: rms %.2f %.2f %.2f, |z| > 3.5 in %.2f %% %.2f %% %.2f %% of blocks"
           % (tuple(np.sqrt((zk ** 2).mean(axis=0))) + tuple(100 * frac)))
-    print("block noise σ (relative to the block mean, median): %.3f %%" % (100 * np.median(sigma[keep] / np.maximum(bp[keep], 1e-9))))
-    ok = bool(np.all(np.abs(rel) <= 0.0025)) and bool(np.all(frac <= 0.01))
-    print("PASS" if ok else "FAIL")
-    return 0 if ok else 1
+    print("  block noise σ (relative to the block mean, median): %.3f %%" % (100 * np.median(sigma[keep] / np.maximum(bp[keep], 1e-9))))
+    return bool(np.all(np.abs(rel) <= 0.0025)) and bool(np.all(frac <= 0.01))
 
 
 if __name__ == "__main__":
