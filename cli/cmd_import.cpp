@@ -29,7 +29,7 @@ CommandRegistration reg("import", "Translate a pbrt-v4 scene (.pbrt) into a Swee
     require_output_directory(o->output, "--output");
     if (std::filesystem::path(o->output).extension() != ".json") throw InputError(o->output + ": output must be a .json file");
     std::string folder = std::filesystem::path(o->output).parent_path().string();
-    pbrt::ImportResult r = pbrt::import_pbrt(o->scene, {folder.empty() ? "." : folder, o->strict});
+    pbrt::ImportResult r = pbrt::import_pbrt(o->scene, {folder.empty() ? "." : folder, o->strict, o->scene});
     // The loader validates the translation (paths resolve against the output's folder).
     load_scene_json(r.scene, o->output, {});
     write_text_file(o->output, r.scene.dump(1) + "\n");

@@ -44,7 +44,7 @@ class Translator {
   ImportResult run(const std::vector<Directive>& ds) {
     stack_.emplace_back();
     for (const Directive& d : ds) directive(d);
-    if (!world_) fail_at(ds.empty() ? Loc{"(empty)"} : ds.back().loc, "no WorldBegin: the scene has no world block");
+    if (!world_) fail_at(ds.empty() ? Loc{o_.file_for_messages} : ds.back().loc, "no WorldBegin: the scene has no world block");
     if (object_) fail_at(object_loc_, "ObjectBegin \"" + *object_ + "\" without ObjectEnd");
     for (auto& [name, at] : named_refs_)
       if (!materials_.contains(name)) fail_at(at, "NamedMaterial \"" + name + "\" is never defined");
@@ -234,7 +234,9 @@ class Translator {
     need_world(d, false);
     Args a(d, {}, rows_, "Camera \"" + d.strs[0] + "\"");
     camera_from_world_ = gs().ctm[0];
-    named_["camera"] = {*gs().ctm[0].inverse(), *gs().ctm[1].inverse()};
+    auto w0 = gs().ctm[0].inverse(), w1 = gs().ctm[1].inverse();
+    if (!w0 || !w1 || !w0->affine()) fail_at(d.loc, "the camera transform is not invertible or not affine");
+    named_["camera"] = {*w0, *w1};
     if (gs().ctm[0] != gs().ctm[1]) a.directive_status(Status::Approximated, "a moving camera held at its start transform");
     if (d.strs[0] != "perspective") a.directive_status(Status::Approximated, "camera \"" + d.strs[0] + "\" rendered as perspective");
     fov_ = a.get_float("fov", 90);
@@ -470,7 +472,7 @@ class Translator {
     for (json& s : shapes) {
       ShapeRecord r{s, {gs().ctm[0], gs().ctm[1]}, mat, json(), d.strs[0], d.loc};
       if (!gs().area.is_null()) {
-        if (object_) a.note("L", Status::Ignored, "pbrt-v4 ignores area lights in object instances");
+        if (object_) a.directive_status(Status::Approximated, "its area light dropped: pbrt-v4 ignores area lights in object instances");
         else r.emission = gs().area;
       }
       if (object_) instances_[*object_].push_back(r);
@@ -534,7 +536,9 @@ ImportResult translate(const std::vector<Directive>& directives, const ImportOpt
 }
 
 ImportResult import_pbrt(const std::string& path, const ImportOptions& opts) {
-  return translate(parse_file(path), opts);
+  ImportOptions o = opts;
+  if (o.file_for_messages.empty()) o.file_for_messages = path;
+  return translate(parse_file(path), o);
 }
 
 bool is_pbrt_path(const std::string& path) {

@@ -17,6 +17,7 @@ struct ImportOptions {
   // them absolute.
   std::string out_folder;
   bool strict = false;  // refuse anything approximated or ignored
+  std::string file_for_messages;  // names an empty scene in its error (import_pbrt sets it)
 };
 
 struct ImportResult {

@@ -17,7 +17,7 @@ namespace {
 
 std::string scene_path(const std::string& name) { return std::string(SWEEP_SOURCE_DIR) + "/scenes/pbrt/" + name; }
 
-json imported(const std::string& name) { return pbrt::import_pbrt(scene_path(name), {std::string(SWEEP_SOURCE_DIR) + "/scenes/pbrt", false}).scene; }
+json imported(const std::string& name) { return pbrt::import_pbrt(scene_path(name), {std::string(SWEEP_SOURCE_DIR) + "/scenes/pbrt", false, ""}).scene; }
 
 Image render_json(const json& j, int spp, uint64_t seed = 0) {
   auto s = load_scene_json(j, scene_path("x.json"));

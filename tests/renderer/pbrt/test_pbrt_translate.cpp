@@ -21,7 +21,7 @@ namespace {
 const char* kHead = "LookAt 0 0 5  0 0 0  0 1 0\nCamera \"perspective\" \"float fov\" 40\nFilm \"rgb\" \"integer xresolution\" 16 \"integer yresolution\" 8\nWorldBegin\n";
 
 ImportResult tr(const std::string& world, const std::string& head = kHead, bool strict = false) {
-  ImportResult r = translate(parse_text(head + world, "t.pbrt"), {"", strict});
+  ImportResult r = translate(parse_text(head + world, "t.pbrt"), {"", strict, "t.pbrt"});
   load_scene_json(r.scene, "t.json");  // must be a valid Sweep scene
   return r;
 }
@@ -157,12 +157,12 @@ TEST_CASE("pbrt plymesh: ASCII and binary PLY give the same triangles", "[pbrt]"
     f.write(reinterpret_cast<const char*>(idx), sizeof idx);
   }
   std::ofstream(dir + "/s.pbrt") << kHead << "Shape \"plymesh\" \"string filename\" \"a.ply\"\nShape \"plymesh\" \"string filename\" \"b.ply\"\n";
-  ImportResult r = import_pbrt(dir + "/s.pbrt", {dir, false});
+  ImportResult r = import_pbrt(dir + "/s.pbrt", {dir, false, ""});
   auto& o = r.scene["objects"];
   CHECK(o[0]["shape"]["indices"] == nlohmann::json({0, 1, 2, 0, 2, 3}));  // the quad split along v0-v2
   CHECK(o[0]["shape"] == o[1]["shape"]);
   std::ofstream(dir + "/bad.pbrt") << kHead << "Shape \"plymesh\" \"string filename\" \"/dev/zero\"\n";
-  CHECK_THROWS_WITH(import_pbrt(dir + "/bad.pbrt", {dir, false}), Catch::Contains("bad.pbrt:5:17: /dev/zero: PLY mesh is not a regular file"));
+  CHECK_THROWS_WITH(import_pbrt(dir + "/bad.pbrt", {dir, false, ""}), Catch::Contains("bad.pbrt:5:17: /dev/zero: PLY mesh is not a regular file"));
 }
 
 TEST_CASE("pbrt materials map to Sweep's nearest, approximations reported", "[pbrt]") {
@@ -240,4 +240,19 @@ TEST_CASE("pbrt --strict refuses the first approximated or ignored item by its p
   CHECK(error_of("Shape \"curve\"\n", "PixelFilter \"box\"\nWorldBegin\n", true).find("t.pbrt:3:1: Shape \"curve\" ignored") == 0);
   // Exact content passes.
   CHECK(error_of("Shape \"sphere\" \"float radius\" 2\n", "PixelFilter \"box\"\nWorldBegin\n", true) == "");
+}
+
+TEST_CASE("pbrt degenerate input: a singular camera transform, an empty file, lights in instances", "[pbrt]") {
+  CHECK(error_of("Shape \"sphere\"\n", "Scale 0 0 0\nCamera \"perspective\"\nWorldBegin\n") ==
+        "t.pbrt:2:1: the camera transform is not invertible or not affine");
+  try {
+    translate({}, {"", false, "empty.pbrt"});
+    FAIL("an empty scene was accepted");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()) == "empty.pbrt:1:1: no WorldBegin: the scene has no world block");
+  }
+  // pbrt-v4 drops area lights inside object definitions (with a warning): reported, not emitted.
+  auto r = tr("ObjectBegin \"o\"\nAreaLightSource \"diffuse\"\nShape \"sphere\"\nObjectEnd\nObjectInstance \"o\"\n");
+  CHECK_FALSE(r.scene["objects"][0].contains("emission"));
+  CHECK(row(r, "Shape \"sphere\"")->status == Status::Approximated);
 }
