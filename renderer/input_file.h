@@ -12,6 +12,7 @@
 namespace sweep {
 
 constexpr size_t kMaxTextInputBytes = size_t(64) << 20;  // 64 MiB: far above any scene file
+constexpr size_t kMaxMeshInputBytes = size_t(1) << 30;  // 1 GiB of OBJ text: ~10^7 triangles
 constexpr int kMaxJsonDepth = 64;                        // scenes nest about 6 deep
 
 // The whole file; `what` names it in messages ("scene file", "IOR table").

@@ -6,6 +6,8 @@
 //   {"type": "mesh", "positions": [x,y,z, ...], "indices": [i,j,k, ...]}  inline triangles
 #include <tiny_obj_loader.h>
 
+#include "renderer/error.h"
+#include "renderer/input_file.h"
 #include "renderer/shape.h"
 
 namespace sweep {
@@ -16,7 +18,16 @@ std::shared_ptr<TriangleMesh> load_obj(const std::string& path, const Params& p)
   tinyobj::ObjReader reader;
   tinyobj::ObjReaderConfig cfg;
   cfg.triangulate = true;
-  if (!reader.ParseFromFile(path, cfg)) {
+  // The OBJ is read as hostile input (a regular file, bounded); its `mtllib` is never opened, since
+  // the scene gives the material: tinyobjloader would open whatever it names (/dev/zero grows
+  // without bound, a FIFO or /proc/kmsg blocks forever).
+  std::string text;
+  try {
+    text = read_text_input(path, "OBJ", kMaxMeshInputBytes);
+  } catch (const InputError& e) {
+    p.fail("file", e.what());
+  }
+  if (!reader.ParseFromString(text, std::string(), cfg)) {
     std::string msg = reader.Error();
     while (!msg.empty() && (msg.back() == '\n' || msg.back() == '\r')) msg.pop_back();
     for (auto& c : msg) if (c == '\n') c = ' ';
