@@ -18,19 +18,6 @@ namespace {
 
 constexpr int kTile = 16;
 
-// Importance-samples the pixel filter: the offset is drawn from the filter itself, so every sample
-// has the same weight and a pixel is the plain mean of its samples (pbrt-v4's approach). This keeps
-// each pixel's estimate inside that pixel's own loop, which determinism needs.
-Vec2 filter_offset(const FilmSettings& f, Vec2 u) {
-  switch (f.filter) {
-    case FilterType::Tent: return {sample_tent(u.x, f.filter_radius), sample_tent(u.y, f.filter_radius)};
-    case FilterType::Gaussian:
-      return {sample_truncated_gaussian(u.x, f.filter_sigma, f.filter_radius),
-              sample_truncated_gaussian(u.y, f.filter_sigma, f.filter_radius)};
-    default: return {(2 * u.x - 1) * f.filter_radius, (2 * u.y - 1) * f.filter_radius};
-  }
-}
-
 }  // namespace
 
 RenderResult render(const Scene& scene, const RenderOptions& opts) {
@@ -95,23 +82,29 @@ RenderResult render(const Scene& scene, const RenderOptions& opts) {
               sampler.start_pixel_sample(x, y, s);
               CameraDimensions u = sampler.camera_dimensions();
               SampledWavelengths w = SampledWavelengths::sample_visible(u.wavelength);
-              Vec2 off = filter_offset(film, u.film);
-              CameraSample cs{{x + 0.5f + off.x, y + 0.5f + off.y}, u.lens, u.time};
+              // The offset is importance-sampled from the filter and carries its weight f/p
+              // (renderer/pixel_filter.h); the pixel is the weighted mean of its samples.
+              const FilterSample fs = film.filter.sample(u.film);
+              CameraSample cs{{x + 0.5f + fs.offset.x, y + 0.5f + fs.offset.y}, u.lens, u.time};
               auto cr = scene.camera->generate_ray(cs);
               ++local.camera_rays;
-              if (!cr) continue;
+              if (!cr) {
+                acc->add_dropped(fs.weight);
+                continue;
+              }
               std::fill(aov.begin(), aov.end(), 0.f);
               SampledSpectrum L = integ.Li(scene, cr->ray, w, sampler, local, aov);
               L *= cr->weight;
               if (!L.is_finite()) {
                 ++local_nonfinite;
+                acc->add_dropped(fs.weight);
                 continue;
               }
-              acc->add(L, w);
-              acc->add_aov(aov);
+              acc->add(L, w, fs.weight);
+              acc->add_aov(aov, fs.weight);
             }
-            // Non-finite samples are dropped but still count in the mean, so they bias towards 0
-            // rather than brightening the pixel; their number is reported.
+            // Non-finite samples are dropped but their weight still counts in the mean, so they
+            // bias towards 0 rather than brightening the pixel; their number is reported.
             film_plugin.write_pixel(x, y, *acc, res.image);
           }
         }

@@ -53,19 +53,6 @@ float sample_tent(float u, float r) {
   return r * (1 - std::sqrt(2 - 2 * u));
 }
 
-float sample_truncated_gaussian(float u, float sigma, float r) {
-  // Bisection on the CDF through erf: robust and exact to float precision; filters are sampled
-  // once per camera sample, where this is negligible next to tracing.
-  auto cdf = [&](float x) { return std::erf(x / (sigma * std::sqrt(2.f))); };
-  float lo = -r, hi = r, c0 = cdf(-r), c1 = cdf(r);
-  float target = c0 + u * (c1 - c0);
-  for (int i = 0; i < 30; ++i) {
-    float mid = 0.5f * (lo + hi);
-    (cdf(mid) < target ? lo : hi) = mid;
-  }
-  return 0.5f * (lo + hi);
-}
-
 Distribution1D::Distribution1D(std::span<const float> f) : func_(f.size()), cdf_(f.size() + 1) {
   size_t n = f.size();
   for (size_t i = 0; i < n; ++i) func_[i] = std::abs(double(f[i]));

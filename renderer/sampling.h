@@ -19,9 +19,8 @@ constexpr float uniform_sphere_pdf() { return kInv4Pi; }
 Vec3 sample_uniform_cone(Vec2 u, float cos_max);
 // Barycentrics (b0, b1) uniform over a triangle (Heitz 2019's low-distortion map).
 Vec2 sample_uniform_triangle(Vec2 u);
-// 1D tent on [-r, r], and a Gaussian of std. dev. sigma truncated to [-r, r], by inverse CDF.
+// 1D tent on [-r, r] by its inverse CDF (the pixel filters are in renderer/pixel_filter.h).
 float sample_tent(float u, float r);
-float sample_truncated_gaussian(float u, float sigma, float r);
 
 // The balance-free power heuristic (β = 2) of Veach's multiple importance sampling.
 inline float power_heuristic(float fpdf, float gpdf) {

@@ -8,6 +8,7 @@
 #include "renderer/color.h"
 #include "renderer/embree_scene.h"
 #include "renderer/light.h"
+#include "renderer/pixel_filter.h"
 #include "renderer/sampling.h"
 #include "renderer/scene_object.h"
 
@@ -16,13 +17,9 @@ namespace sweep {
 class Integrator;
 class Film;
 
-enum class FilterType { Box, Tent, Gaussian };
-
 struct FilmSettings {
   int width = 256, height = 256;
-  FilterType filter = FilterType::Box;
-  float filter_radius = 0.5f;  // pixels
-  float filter_sigma = 0.5f;   // Gaussian only
+  PixelFilter filter;          // box, radius 0.5 px, unless the scene says otherwise
   ColorSpace color_space = ColorSpace::LinearSrgb;
   bool half = false;           // EXR pixel type
 };

@@ -29,6 +29,38 @@ std::string hex_hash(const std::string& s) {
   return buf;
 }
 
+// film.filter: see renderer/pixel_filter.h for the definitions; the defaults are pbrt-v4's for its
+// filters (gaussian_pbrt, mitchell, lanczos), so a pbrt scene's filter carries over by name.
+PixelFilter parse_filter(Params& p) {
+  Params fp = p.child("filter");
+  static const std::vector<std::string> names = {"box", "tent", "gaussian", "gaussian_pbrt", "mitchell", "lanczos"};
+  const std::string t = fp.get_enum("type", names, "box");
+  FilterParams f;
+  f.type = FilterType(std::find(names.begin(), names.end(), t) - names.begin());
+  double default_radius = 1.5;
+  if (f.type == FilterType::Box) default_radius = 0.5;
+  if (f.type == FilterType::Tent) default_radius = 1;
+  if (f.type == FilterType::Mitchell) default_radius = 2;
+  if (f.type == FilterType::Lanczos) default_radius = 4;
+  // Beyond 64 px a filter is a blur, not a reconstruction filter (and the table's bins grow coarse).
+  f.radius = fp.get_float("radius", default_radius, Range{0, 64, true, false});
+  if (f.type == FilterType::Gaussian || f.type == FilterType::GaussianPbrt)
+    f.sigma = fp.get_float("sigma", 0.5, Range{1e-3, 1e3, false, false});
+  if (f.type == FilterType::Mitchell) {
+    f.b = fp.get_float("b", 1.0 / 3, Range::between(-10, 10));
+    f.c = fp.get_float("c", 1.0 / 3, Range::between(-10, 10));
+  }
+  if (f.type == FilterType::Lanczos) f.tau = fp.get_float("tau", 3, Range{1e-3, 1e3, false, false});
+  fp.check_unused();
+  PixelFilter filter(f);
+  // A filter whose weights cannot be normalised (its integral 0 or negative: B, C far from the
+  // usual, or a sigma so small that nothing of the gaussian_pbrt remains).
+  if (!(filter.integral() > 0) || !std::isfinite(filter.integral()))
+    fp.fail("type", "the " + t + " filter with these parameters integrates to " + json(filter.integral()).dump() +
+                        " over its support; its weights need a positive integral");
+  return filter;
+}
+
 FilmSettings parse_film(Params& p) {
   FilmSettings f;
   if (p.has("resolution")) {
@@ -42,14 +74,7 @@ FilmSettings parse_film(Params& p) {
     f.width = int(r[0]);
     f.height = int(r[1]);
   }
-  if (p.has("filter")) {
-    Params fp = p.child("filter");
-    std::string t = fp.get_enum("type", {"box", "tent", "gaussian"}, "box");
-    f.filter = t == "box" ? FilterType::Box : (t == "tent" ? FilterType::Tent : FilterType::Gaussian);
-    f.filter_radius = fp.get_float("radius", t == "box" ? 0.5 : (t == "tent" ? 1.0 : 1.5), Range::positive());
-    if (f.filter == FilterType::Gaussian) f.filter_sigma = fp.get_float("sigma", 0.5, Range::positive());
-    fp.check_unused();
-  }
+  if (p.has("filter")) f.filter = parse_filter(p);
   std::string cs = p.get_enum("color_space", {"srgb", "acescg", "xyz"}, "srgb");
   f.color_space = parse_color_space(cs);
   f.half = p.get_enum("pixel_type", {"float", "half"}, "float") == "half";

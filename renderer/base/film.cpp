@@ -18,7 +18,7 @@ std::vector<std::string> Film::channels(const Integrator& integ) const {
 
 bool Film::write_rgb(int x, int y, const PixelAccumulator& acc, Image& image) const {
   if (image.nchannels() <= int(acc.aov_sum().size())) return false;
-  Vec3 rgb = acc.xyz.mean_rgb(color_space_, acc.spp());
+  Vec3 rgb = acc.xyz.mean_rgb(color_space_, acc.inv_weight_sum());
   image.at(x, y, 0) = rgb.x;
   image.at(x, y, 1) = rgb.y;
   image.at(x, y, 2) = rgb.z;
@@ -26,7 +26,7 @@ bool Film::write_rgb(int x, int y, const PixelAccumulator& acc, Image& image) co
 }
 
 void Film::write_aovs(int x, int y, const PixelAccumulator& acc, int first, Image& image) {
-  const double inv = 1.0 / acc.spp();
+  const double inv = acc.inv_weight_sum();
   const auto& sum = acc.aov_sum();
   for (size_t k = 0; k < sum.size(); ++k) image.at(x, y, first + int(k)) = float(sum[k] * inv);
 }

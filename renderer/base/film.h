@@ -9,6 +9,16 @@
 //
 // The film also averages the integrator's AOV channels (the same way for every film), and writes
 // them after its own channels.
+//
+// The pixel estimate is a weighted mean, Σ wᵢ Lᵢ / Σ wᵢ over the pixel's samples, wᵢ the filter
+// weight f/p of sample i's offset (renderer/pixel_filter.h): pbrt-v4's choice. Against the plain
+// mean Σ wᵢ Lᵢ / spp (unbiased, E[w] = 1) it is consistent rather than unbiased (a bias O(1/spp)),
+// but it returns a uniform region's radiance exactly whatever the weights, so a tabulated or
+// negative-lobed filter adds no noise to flat areas, and the directly seen light is its own RGB.
+// For box and tent every weight is 1 and it is the plain mean, bit for bit. A dropped sample (no
+// camera ray, non-finite radiance) adds its weight and no radiance. AOVs are averaged with the
+// same weights. With negative lobes Σ wᵢ can in principle be 0 at very low spp: the pixel is then
+// written as 0.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -33,19 +43,20 @@ class Integrator;
 struct XyzSum {
   double sum[3] = {0, 0, 0};
   void reset() { sum[0] = sum[1] = sum[2] = 0; }
-  void add(const SampledSpectrum& L, const SampledWavelengths& w) {
+  void add(const SampledSpectrum& L, const SampledWavelengths& w, double weight) {
     Vec3 xyz = to_xyz(L, w);
-    sum[0] += xyz.x;
-    sum[1] += xyz.y;
-    sum[2] += xyz.z;
+    sum[0] += weight * xyz.x;
+    sum[1] += weight * xyz.y;
+    sum[2] += weight * xyz.z;
   }
-  Vec3 mean_rgb(ColorSpace cs, int spp) const {
-    double inv = 1.0 / spp;
+  // `inv`: 1 / Σ weights (PixelAccumulator::inv_weight_sum).
+  Vec3 mean_rgb(ColorSpace cs, double inv) const {
     return xyz_to_rgb(cs, {float(sum[0] * inv), float(sum[1] * inv), float(sum[2] * inv)});
   }
 };
 
-// The sum of one pixel's samples. One per worker, reset() before each pixel.
+// The weighted sum of one pixel's samples and the sum of their weights. One per worker, reset()
+// before each pixel.
 class PixelAccumulator {
  public:
   // `spectral`: the film also wants every sample's spectrum (add_spectrum); the rgb film does not,
@@ -56,6 +67,7 @@ class PixelAccumulator {
   // Starts a new pixel.
   void reset() {
     xyz.reset();
+    weight_sum_ = 0;
     std::fill(aov_sum_.begin(), aov_sum_.end(), 0.0);
     if (spectral_) reset_spectrum();
   }
@@ -63,24 +75,33 @@ class PixelAccumulator {
   // has pdf 0 at its terminated secondary wavelengths). A sample the render loop drops (no camera
   // ray, or non-finite radiance) is simply not added: it still counts in the mean (of spp samples),
   // so it darkens the pixel rather than brightening it.
-  void add(const SampledSpectrum& L, const SampledWavelengths& w) {
-    xyz.add(L, w);
-    if (spectral_) add_spectrum(L, w);
+  // `weight`: the sample's filter weight.
+  void add(const SampledSpectrum& L, const SampledWavelengths& w, float weight) {
+    weight_sum_ += weight;
+    xyz.add(L, w, weight);
+    if (spectral_) add_spectrum(L, w, weight);
   }
-  // The integrator's AOV values of the same sample (non-finite values count as 0).
-  void add_aov(std::span<const float> aov) {
-    for (size_t k = 0; k < aov_sum_.size(); ++k) aov_sum_[k] += std::isfinite(aov[k]) ? aov[k] : 0.f;
+  // A sample the render loop drops: its weight counts, its radiance is 0.
+  void add_dropped(float weight) { weight_sum_ += weight; }
+  // The integrator's AOV values of the same sample (non-finite values count as 0), after add().
+  void add_aov(std::span<const float> aov, float weight) {
+    const double wd = weight;
+    for (size_t k = 0; k < aov_sum_.size(); ++k) aov_sum_[k] += wd * (std::isfinite(aov[k]) ? aov[k] : 0.f);
   }
   int spp() const { return spp_; }
+  double weight_sum() const { return weight_sum_; }
+  // What the sums are multiplied by to give the pixel: 1 / Σ weights, 0 when that is 0.
+  double inv_weight_sum() const { return weight_sum_ != 0 ? 1.0 / weight_sum_ : 0.0; }
   const std::vector<double>& aov_sum() const { return aov_sum_; }
   XyzSum xyz;  // every film writes R, G, B from it
 
  protected:
   virtual void reset_spectrum() {}
-  virtual void add_spectrum(const SampledSpectrum& L, const SampledWavelengths& w) {}
+  virtual void add_spectrum(const SampledSpectrum& L, const SampledWavelengths& w, float weight) {}
 
  private:
   int spp_;
+  double weight_sum_ = 0;
   bool spectral_;
   std::vector<double> aov_sum_;
 };

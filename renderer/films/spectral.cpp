@@ -31,8 +31,8 @@
 //
 //   F_b = Σᵢ L(λᵢ) / w.pdf[i] · [λᵢ ∈ b] / (4 Δ_b),
 //
-// and the pixel value is the mean of F_b over its spp samples (dropped samples count as 0, as in
-// R, G, B). Unbiased: E[L(λᵢ)/p(λᵢ) · [λᵢ ∈ b]] = ∫_b p(λ) L(λ)/p(λ) dλ = ∫_b L dλ for each i, so
+// and the pixel value is the filter-weighted mean of F_b over its samples (renderer/base/film.h;
+// dropped samples count as 0, as in R, G, B). Unbiased: E[L(λᵢ)/p(λᵢ) · [λᵢ ∈ b]] = ∫_b p(λ) L(λ)/p(λ) dλ = ∫_b L dλ for each i, so
 // E[F_b] = 4 ∫_b L dλ / (4 Δ_b) = (1/Δ_b) ∫_b L(λ) dλ, the bucket's mean spectral radiance. When a
 // dispersive refraction makes the path valid for the hero wavelength alone, the integrator calls
 // terminate_secondary(): w.pdf[1..3] = 0 (those terms are skipped, their radiance is 0) and
@@ -55,7 +55,7 @@ class SpectralAccumulator final : public PixelAccumulator {
  public:
   SpectralAccumulator(const SpectralFilm& film, int spp, int n_aov);
   void reset_spectrum() override { std::fill(bucket_sum.begin(), bucket_sum.end(), 0.0); }
-  void add_spectrum(const SampledSpectrum& L, const SampledWavelengths& w) override;
+  void add_spectrum(const SampledSpectrum& L, const SampledWavelengths& w, float weight) override;
   const SpectralFilm& film;
   std::vector<double> bucket_sum;  // Σ L(λᵢ)/pdf(λᵢ) of the wavelengths in the bucket
 };
@@ -95,7 +95,7 @@ class SpectralFilm final : public Film {
     const auto& acc = static_cast<const SpectralAccumulator&>(a);
     int next = 0;
     if (write_rgb(x, y, acc, image)) {
-      const double inv = 1.0 / acc.spp();
+      const double inv = acc.inv_weight_sum();
       for (int b = 0; b < buckets(); ++b) image.at(x, y, 3 + b) = float(acc.bucket_sum[b] * scale_[b] * inv);
       next = 3 + buckets();
     }
@@ -116,11 +116,11 @@ class SpectralFilm final : public Film {
 SpectralAccumulator::SpectralAccumulator(const SpectralFilm& f, int spp, int n_aov)
     : PixelAccumulator(spp, n_aov, true), film(f), bucket_sum(size_t(f.buckets()), 0.0) {}
 
-void SpectralAccumulator::add_spectrum(const SampledSpectrum& L, const SampledWavelengths& w) {
+void SpectralAccumulator::add_spectrum(const SampledSpectrum& L, const SampledWavelengths& w, float weight) {
   for (int i = 0; i < kNumWavelengths; ++i) {
     if (w.pdf[i] == 0) continue;  // a terminated secondary wavelength
     int b = film.bucket(w.lambda[i]);
-    if (b >= 0) bucket_sum[b] += double(L[i]) / double(w.pdf[i]);
+    if (b >= 0) bucket_sum[b] += double(weight) * (double(L[i]) / double(w.pdf[i]));
   }
 }
 

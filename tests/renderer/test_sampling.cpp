@@ -102,9 +102,9 @@ TEST_CASE("Distribution2D samples proportional to its table and reports that pdf
   CHECK(r.p_value > kAlpha);
 }
 
-TEST_CASE("tent and truncated Gaussian filter sampling match their densities", "[chi2][sampling]") {
+TEST_CASE("tent filter sampling matches its density", "[chi2][sampling]") {
   Pcg32 rng(6);
-  const float rad = 1.5f, sigma = 0.5f;
+  const float rad = 1.5f;
   Chi2Domain d{-rad, rad, -rad, rad, 30, 30};
   auto rt = chi2_test(d, kN, [&]() -> std::optional<Vec2> {
     return Vec2{sample_tent(rng.next_float(), rad), sample_tent(rng.next_float(), rad)};
@@ -113,13 +113,6 @@ TEST_CASE("tent and truncated Gaussian filter sampling match their densities", "
   }));
   INFO(rt.summary());
   CHECK(rt.p_value > kAlpha);
-  double norm = std::erf(rad / (sigma * std::sqrt(2.0)));
-  auto g = [&](double x) { return std::exp(-x * x / (2 * sigma * sigma)) / (sigma * std::sqrt(2 * kPiD)) / norm; };
-  auto rg = chi2_test(d, kN, [&]() -> std::optional<Vec2> {
-    return Vec2{sample_truncated_gaussian(rng.next_float(), sigma, rad), sample_truncated_gaussian(rng.next_float(), sigma, rad)};
-  }, integrate_pdf([&](double x, double y) { return g(x) * g(y); }));
-  INFO(rg.summary());
-  CHECK(rg.p_value > kAlpha);
 }
 
 TEST_CASE("visible wavelengths: samples follow the density they report, which integrates to 1", "[chi2][sampling]") {

@@ -83,7 +83,7 @@ TEST_CASE("spectral film: the bucket estimator is the bucket mean, also with ter
         w.terminate_secondary();
         for (int i = 1; i < kNumWavelengths; ++i) L[i] = 1e30f;
       }
-      acc->add(L, w);
+      acc->add(L, w, 1.f);
     }
     Image img(1, 1, film->beauty_channels());
     film->write_pixel(0, 0, *acc, img);
