@@ -13,6 +13,7 @@ namespace sweep {
 struct BenchOptions {
   int threads = 0;       // 0: all cores
   bool quick = false;    // smaller problem sizes (used by the test suite to check benches run)
+  std::string filter;    // bench render: the pixel filter(s) timed against the box ("" or "all": every one)
 };
 
 struct BenchInfo {

@@ -1,7 +1,10 @@
-// Benchmark "render": the path tracer on the default Cornell room (256², max depth 5) against bare
-// Embree on the same scene and ray count, at 1 and at the full thread count, all in one run.
-// Prints camera samples per CPU-second, rays/s, the path-tracer/Embree ray-rate ratio, the 1 → N
-// thread speed-up, and peak memory at a low and a high sample count (it must follow the film).
+// Benchmark "render": the path tracer on the bench Cornell room (scenes/cornell_diffuse.json, 256²,
+// max depth 5) against bare Embree on the same scene and ray count, at 1 and at the full thread
+// count, the same room with each pixel filter, and the pbrt-v4 comparison scene
+// (scenes/cornell_motion.json, pbrt's Gaussian filter, 64 spp), all interleaved in one run. Prints
+// camera samples per CPU-second, rays/s, the path-tracer/Embree ray-rate ratio, the 1 → N thread
+// speed-up, each filter's cost relative to the box, peak memory at a low and a high sample count
+// (it must follow the film), and the scaling sweep of bench/render_scaling.cpp.
 #include <sys/resource.h>
 
 #include <chrono>
@@ -13,13 +16,13 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "renderer/install_paths.h"
 #include "bench/bench.h"
+#include "bench/render_scaling.h"
+#include "renderer/install_paths.h"
 #include "renderer/render.h"
 #include "renderer/sampling.h"
 
 namespace sweep {
-namespace {
 
 double peak_rss_mb() {
   rusage u;
@@ -76,17 +79,49 @@ double bare_embree_seconds(const Scene& scene, uint64_t n_rays, int threads) {
   return secs * double(n_rays) / double(std::max<uint64_t>(1, cast.load()));  // scale to exactly n_rays
 }
 
+namespace {
+
+// The filters `--filter` may name, as the scene file spells them.
+const std::vector<std::string> kFilters = {"tent", "gaussian", "gaussian_pbrt", "mitchell", "lanczos"};
+
+std::string filter_override(const std::string& type) { return "film.filter={\"type\": \"" + type + "\"}"; }
+
+// The run with the least wall time of several (the least disturbed on a shared host).
+struct Best {
+  std::optional<RenderResult> r;
+  void keep(RenderResult x) {
+    if (!r || x.seconds < r->seconds) r = std::move(x);
+  }
+  double samples_per_cpu_second() const { return double(r->samples) / r->cpu_seconds; }
+};
+
 json run(const BenchOptions& o) {
   std::vector<std::string> sets = {"film.resolution=[256,256]", "integrator.max_depth=5"};
   int spp = o.quick ? 2 : 16;
   if (o.quick) sets[0] = "film.resolution=[64,64]";
   auto scene = load_scene(data_file("scenes/cornell_diffuse.json"), sets);
   int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
+  std::vector<std::string> filters = kFilters;
+  if (!o.filter.empty() && o.filter != "all") filters = {o.filter};
+  if (o.filter == "box") filters.clear();
+  std::vector<std::unique_ptr<Scene>> filter_scenes;
+  for (const auto& f : filters) {
+    auto fs = sets;
+    fs.push_back(filter_override(f));
+    filter_scenes.push_back(load_scene(data_file("scenes/cornell_diffuse.json"), fs));
+  }
+  // The pbrt-v4 comparison scene as written (256², 64 spp; --quick: 32², 4 spp), with its own
+  // filter (gaussian_pbrt) and with a box filter.
+  std::vector<std::string> motion_sets;
+  if (o.quick) motion_sets = {"film.resolution=[32,32]", "sampler.spp=4"};
+  auto motion = load_scene(data_file("scenes/cornell_motion.json"), motion_sets);
+  motion_sets.push_back(filter_override("box"));
+  auto motion_box = load_scene(data_file("scenes/cornell_motion.json"), motion_sets);
 
   // Each timing is the best of five runs, and the runs are interleaved (one thread, all threads,
-  // bare Embree, then again): the machines are shared, the minimum is the least disturbed estimate
-  // of what the code costs, and interleaving exposes all three timings to the same slow spells, so
-  // the ratios do not depend on when the host happened to be busy.
+  // bare Embree, each filter, the pbrt scene, then again): the machines are shared, the minimum is
+  // the least disturbed estimate of what the code costs, and interleaving exposes all timings to
+  // the same slow spells, so the ratios do not depend on when the host happened to be busy.
   RenderOptions ro;
   ro.spp = spp;
   ro.threads = 1;
@@ -94,41 +129,64 @@ json run(const BenchOptions& o) {
   double rss_low_before = peak_rss_mb();
   RenderOptions ro_all = ro;
   ro_all.threads = threads;
-  std::optional<RenderResult> one, all;
+  RenderOptions ro_motion;
+  ro_motion.threads = threads;  // the scene's own spp
+  Best one, all, pbrt_scene, pbrt_scene_box;
+  std::vector<Best> filtered(filters.size());
   double bare = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < 5; ++i) {
-    RenderResult r1 = render(*scene, ro);
-    if (!one || r1.seconds < one->seconds) one = std::move(r1);
-    RenderResult rn = render(*scene, ro_all);
-    if (!all || rn.seconds < all->seconds) all = std::move(rn);
-    bare = std::min(bare, bare_embree_seconds(*scene, all->stats.rays + all->stats.shadow_rays, threads));
+  const int rounds = o.quick ? 1 : 5;
+  for (int i = 0; i < rounds; ++i) {
+    one.keep(render(*scene, ro));
+    all.keep(render(*scene, ro_all));
+    bare = std::min(bare, bare_embree_seconds(*scene, all.r->stats.rays + all.r->stats.shadow_rays, threads));
+    for (size_t f = 0; f < filters.size(); ++f) filtered[f].keep(render(*filter_scenes[f], ro_all));
+    pbrt_scene.keep(render(*motion, ro_motion));
+    pbrt_scene_box.keep(render(*motion_box, ro_motion));
   }
   double rss_low = peak_rss_mb();
-  uint64_t pt_rays = all->stats.rays + all->stats.shadow_rays;
+  uint64_t pt_rays = all.r->stats.rays + all.r->stats.shadow_rays;
   ro_all.spp = spp * 8;
   RenderResult many = render(*scene, ro_all);
   double rss_high = peak_rss_mb();
 
   json j;
   j["scene"] = "scenes/cornell_diffuse.json " + std::to_string(scene->film.width) + "x" + std::to_string(scene->film.height) +
-               ", max depth 5";
+               ", max depth 5, box filter";
   j["spp"] = spp;
   j["threads"] = threads;
-  j["camera_samples_per_cpu_second"] = double(all->samples) / all->cpu_seconds;
-  j["camera_samples_per_second"] = double(all->samples) / all->seconds;
-  j["path_tracer_rays_per_second"] = double(pt_rays) / all->seconds;
-  j["rays_per_camera_sample"] = double(pt_rays) / double(all->samples);
+  j["camera_samples_per_cpu_second"] = all.samples_per_cpu_second();
+  j["camera_samples_per_second"] = double(all.r->samples) / all.r->seconds;
+  j["path_tracer_rays_per_second"] = double(pt_rays) / all.r->seconds;
+  j["rays_per_camera_sample"] = double(pt_rays) / double(all.r->samples);
   j["bare_embree_rays_per_second"] = double(pt_rays) / bare;
-  j["path_tracer_over_embree_ray_rate"] = bare / all->seconds;
-  j["speedup_1_to_" + std::to_string(threads) + "_threads"] = one->seconds / all->seconds;
+  j["path_tracer_over_embree_ray_rate"] = bare / all.r->seconds;
+  j["speedup_1_to_" + std::to_string(threads) + "_threads"] = one.r->seconds / all.r->seconds;
+  // Each filter on the same scene: samples per CPU-second, and its CPU time per sample over the
+  // box filter's (1.0 = as cheap as the box; the target is ≤ 1.05).
+  json fj = json::object();
+  fj["box"] = {{"camera_samples_per_cpu_second", all.samples_per_cpu_second()}, {"cost_over_box", 1.0}};
+  for (size_t f = 0; f < filters.size(); ++f)
+    fj[filters[f]] = {{"camera_samples_per_cpu_second", filtered[f].samples_per_cpu_second()},
+                      {"cost_over_box", all.samples_per_cpu_second() / filtered[f].samples_per_cpu_second()}};
+  j["filters"] = fj;
+  j["pbrt_scene"] = {
+      {"scene", "scenes/cornell_motion.json " + std::to_string(motion->film.width) + "x" + std::to_string(motion->film.height) + ", " +
+                    std::to_string(pbrt_scene.r->spp) + " spp, gaussian_pbrt filter"},
+      {"camera_samples_per_cpu_second", pbrt_scene.samples_per_cpu_second()},
+      {"camera_samples_per_cpu_second_box_filter", pbrt_scene_box.samples_per_cpu_second()},
+      {"rays_per_camera_sample", double(pbrt_scene.r->stats.rays + pbrt_scene.r->stats.shadow_rays) / double(pbrt_scene.r->samples)},
+      {"pbrt_v4_camera_samples_per_cpu_second", 153e3},  // issue #16's measurement on this machine kind
+      {"over_pbrt_v4", pbrt_scene.samples_per_cpu_second() / 153e3},
+      {"seconds", pbrt_scene.r->seconds}};
   j["peak_rss_mb_at_" + std::to_string(spp) + "_spp"] = rss_low;
   j["peak_rss_mb_at_" + std::to_string(spp * 8) + "_spp"] = rss_high;
   j["rss_growth_mb_8x_samples"] = rss_high - std::max(rss_low, rss_low_before);
-  j["seconds"] = {{"one_thread", one->seconds}, {"all_threads", all->seconds}, {"bare_embree", bare}, {"8x_spp", many.seconds}};
+  j["seconds"] = {{"one_thread", one.r->seconds}, {"all_threads", all.r->seconds}, {"bare_embree", bare}, {"8x_spp", many.seconds}};
+  j["scaling"] = render_scaling(o, threads);
   return j;
 }
 
-BenchRegistration reg("render", "Path tracer vs bare Embree on the Cornell room; thread scaling; memory", run);
+BenchRegistration reg("render", "Path tracer vs bare Embree on the Cornell room; filters; the pbrt-v4 scene; thread scaling; memory; how cost grows", run);
 
 }  // namespace
 }  // namespace sweep

@@ -1,4 +1,4 @@
-// `sweep bench [NAME ...] [--threads K] [--quick] [--json]`: runs registered benchmarks.
+// `sweep bench [NAME ...] [--threads K] [--quick] [--filter NAME] [--json]`: runs registered benchmarks.
 #include <iostream>
 
 #include "bench/bench.h"
@@ -19,6 +19,10 @@ CommandRegistration reg("bench", "Run benchmarks (speed ratios measured in one r
   app.add_option("names", o->names, "Benchmarks to run (default: all)");
   app.add_option("--threads", o->bench.threads, "Worker threads (0: all cores)")->check(in_range(0, kMaxThreads));
   app.add_flag("--quick", o->bench.quick, "Small problem sizes, for a smoke test");
+  app.add_option("--filter", o->bench.filter,
+                 "bench render: pixel filter to time against the box filter (tent, gaussian, gaussian_pbrt, mitchell, "
+                 "lanczos; default all)")
+      ->check(CLI::IsMember(std::vector<std::string>{"all", "box", "tent", "gaussian", "gaussian_pbrt", "mitchell", "lanczos"}));
   app.add_flag("--list", o->list, "List the benchmarks and exit");
   return [o]() {
     auto& list = bench_list();
