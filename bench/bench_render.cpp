@@ -20,6 +20,7 @@
 #include "bench/render_scaling.h"
 #include "renderer/install_paths.h"
 #include "renderer/render.h"
+#include "renderer/sampler.h"
 #include "renderer/sampling.h"
 
 namespace sweep {
@@ -90,10 +91,43 @@ std::string filter_override(const std::string& type) { return "film.filter={\"ty
 struct Best {
   std::optional<RenderResult> r;
   void keep(RenderResult x) {
+    min_cpu = std::min(min_cpu, x.cpu_seconds);
     if (!r || x.seconds < r->seconds) r = std::move(x);
   }
-  double samples_per_cpu_second() const { return double(r->samples) / r->cpu_seconds; }
+  // Over the run with the least CPU time (CPU time is inflated by contention too, less so).
+  double samples_per_cpu_second() const { return double(r->samples) / min_cpu; }
+  double min_cpu = std::numeric_limits<double>::infinity();
 };
+
+// The filter's own cost: nanoseconds per PixelFilter::sample() call on one thread, best of five
+// batches of a million (a sum of the offsets and weights keeps the calls from being optimised out).
+double filter_sample_ns(const PixelFilter& f, bool quick) {
+  const int n = quick ? 100000 : 1000000;
+  double best = std::numeric_limits<double>::infinity(), sink = 0;
+  for (int b = 0; b < 5; ++b) {
+    Pcg32 rng(uint64_t(b) + 1);
+    auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < n; ++i) {
+      FilterSample s = f.sample({rng.next_float(), rng.next_float()});
+      sink += s.offset.x + s.offset.y + s.weight;
+    }
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  volatile double keep = sink;
+  (void)keep;
+  // The two random numbers a call takes are timed too: subtract them by timing them alone.
+  double rng_only = std::numeric_limits<double>::infinity();
+  for (int b = 0; b < 5; ++b) {
+    Pcg32 rng(uint64_t(b) + 1);
+    auto t0 = std::chrono::steady_clock::now();
+    float acc = 0;
+    for (int i = 0; i < n; ++i) acc += rng.next_float() + rng.next_float();
+    volatile float k = acc;
+    (void)k;
+    rng_only = std::min(rng_only, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return 1e9 * std::max(0.0, best - rng_only) / n;
+}
 
 json run(const BenchOptions& o) {
   std::vector<std::string> sets = {"film.resolution=[256,256]", "integrator.max_depth=5"};
@@ -163,11 +197,21 @@ json run(const BenchOptions& o) {
   j["speedup_1_to_" + std::to_string(threads) + "_threads"] = one.r->seconds / all.r->seconds;
   // Each filter on the same scene: samples per CPU-second, and its CPU time per sample over the
   // box filter's (1.0 = as cheap as the box; the target is ≤ 1.05).
+  // Also each filter's own sampling time per call, and that time over the box scene's CPU time per
+  // camera sample: the fraction of a render the filter costs, free of the host's noise.
+  const double cpu_ns_per_sample = 1e9 / all.samples_per_cpu_second();
   json fj = json::object();
-  fj["box"] = {{"camera_samples_per_cpu_second", all.samples_per_cpu_second()}, {"cost_over_box", 1.0}};
-  for (size_t f = 0; f < filters.size(); ++f)
+  const double box_ns = filter_sample_ns(scene->film.filter, o.quick);
+  fj["box"] = {{"camera_samples_per_cpu_second", all.samples_per_cpu_second()}, {"cost_over_box", 1.0},
+               {"sample_ns", box_ns}, {"sample_share_of_camera_sample", box_ns / cpu_ns_per_sample}};
+  for (size_t f = 0; f < filters.size(); ++f) {
+    const double ns = filter_sample_ns(filter_scenes[f]->film.filter, o.quick);
     fj[filters[f]] = {{"camera_samples_per_cpu_second", filtered[f].samples_per_cpu_second()},
-                      {"cost_over_box", all.samples_per_cpu_second() / filtered[f].samples_per_cpu_second()}};
+                      {"cost_over_box", all.samples_per_cpu_second() / filtered[f].samples_per_cpu_second()},
+                      {"sample_ns", ns},
+                      {"sample_share_of_camera_sample", ns / cpu_ns_per_sample},
+                      {"sample_cost_over_box_by_sample_ns", (cpu_ns_per_sample + ns - box_ns) / cpu_ns_per_sample}};
+  }
   j["filters"] = fj;
   j["pbrt_scene"] = {
       {"scene", "scenes/cornell_motion.json " + std::to_string(motion->film.width) + "x" + std::to_string(motion->film.height) + ", " +

@@ -12,6 +12,21 @@ double mitchell_1d(double x, double b, double c) {
   return 0;
 }
 
+// sin(πx) in float for any x, by reduction to t = x − round(x) ∈ [−½, ½] (sin(π(t + k)) =
+// (−1)^k sin(πt)) and the Taylor series of sin(πt) to t¹¹ (truncation below 6e-8 on that
+// interval, float rounding above it): libm's sinf costs ~20 ns a call, and the Lanczos filter needs
+// two per axis per camera sample.
+float sin_pi(float x) {
+  const float k = std::nearbyint(x);
+  const float t = x - k, t2 = t * t;
+  constexpr double p = kPiD;
+  constexpr float c1 = float(p), c3 = float(-p * p * p / 6), c5 = float(p * p * p * p * p / 120),
+                  c7 = float(-p * p * p * p * p * p * p / 5040), c9 = float(p * p * p * p * p * p * p * p * p / 362880),
+                  c11 = float(-p * p * p * p * p * p * p * p * p * p * p / 39916800);
+  const float s = t * (c1 + t2 * (c3 + t2 * (c5 + t2 * (c7 + t2 * (c9 + t2 * c11)))));
+  return (int64_t(k) & 1) ? -s : s;
+}
+
 double sinc(double x) {
   if (std::abs(x) < 1e-5) return 1 - kPiD * kPiD * x * x / 6;
   return std::sin(kPiD * x) / (kPiD * x);
@@ -64,7 +79,7 @@ float PixelFilter::gf(float x) const {
       // sinc(x)·sinc(x/τ) = sin(πx)·sin(πx/τ)·τ / (πx)², with its limit 1 at 0.
       const float px = kPi * x;
       if (std::abs(px) < 1e-3f) return 1 - px * px * (1 + 1 / (p_.tau * p_.tau)) / 6;
-      return std::sin(px) * std::sin(px / p_.tau) * p_.tau / (px * px);
+      return sin_pi(x) * sin_pi(x / p_.tau) * p_.tau / (px * px);
     }
     default: return 1;
   }
