@@ -304,24 +304,28 @@ class Translator {
   json make_filter(Args& a, const std::string& t) {
     auto radius = [&](double def) {
       double x = a.get_float("xradius", def), y = a.get_float("yradius", def);
-      if (x != y) a.note("yradius", Status::Approximated, "Sweep's filters are round: xradius used");
+      if (x != y) a.note("yradius", Status::Approximated, "Sweep's filters have one radius for both axes: xradius used");
       if (!(x > 0)) a.fail("xradius", "must be > 0");
       return x;
     };
+    // Sweep has pbrt-v4's filter definitions (renderer/pixel_filter.h), all separable on a square
+    // support like pbrt's.
     if (t == "gaussian") {
       double r = radius(1.5), s = a.get_float("sigma", 0.5);
-      // Sweep today has one Gaussian; pbrt's subtracts its value at the radius (to 0 at the edge).
-      a.directive_status(Status::Approximated,
-                         "Sweep's truncated Gaussian (same radius and sigma; pbrt subtracts the Gaussian's value at the radius)");
-      return {{"type", "gaussian"}, {"radius", r}, {"sigma", s}};
+      return {{"type", "gaussian_pbrt"}, {"radius", r}, {"sigma", s}};
     }
     if (t == "box") return {{"type", "box"}, {"radius", radius(0.5)}};
     if (t == "triangle") return {{"type", "tent"}, {"radius", radius(2)}};
-    double r = radius(t == "sinc" ? 4 : 2);
-    for (const char* p : {"B", "C", "tau"})
-      if (a.has(p)) a.note(p, Status::Ignored, "no such filter in Sweep");
-    a.directive_status(Status::Approximated, "filter \"" + t + "\" as Sweep's Gaussian of the same radius, sigma 0.5");
-    return {{"type", "gaussian"}, {"radius", r}, {"sigma", 0.5}};
+    if (t == "mitchell") {
+      double r = radius(2);
+      return {{"type", "mitchell"}, {"radius", r}, {"b", a.get_float("B", 1.0 / 3)}, {"c", a.get_float("C", 1.0 / 3)}};
+    }
+    if (t == "sinc") {
+      double r = radius(4);
+      return {{"type", "lanczos"}, {"radius", r}, {"tau", a.get_float("tau", 3)}};
+    }
+    a.directive_status(Status::Approximated, "filter \"" + t + "\" as pbrt's Gaussian (radius 1.5, sigma 0.5)");
+    return {{"type", "gaussian_pbrt"}, {"radius", 1.5}, {"sigma", 0.5}};
   }
 
   void sampler(const Directive& d) {

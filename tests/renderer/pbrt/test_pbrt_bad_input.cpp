@@ -80,9 +80,16 @@ TEST_CASE("malformed pbrt scenes: one line with file:line:col, exit 2, no output
   }
   // --strict refuses what --report calls approximated, with its position.
   std::string dir = temp_dir("pbrt_strict");
-  std::ofstream(dir + "/s.pbrt") << kGood;
+  std::ofstream(dir + "/ok.pbrt") << kGood;  // all exact (pbrt's default Gaussian is gaussian_pbrt)
+  CHECK(run_sweep("import " + dir + "/ok.pbrt -o " + dir + "/ok.json --strict").exit_code == 0);
+  std::string scene = kGood;
+  scene.insert(scene.find("WorldBegin"), "PixelFilter \"gaussian\" \"float xradius\" 1 \"float yradius\" 2\n");
+  std::ofstream(dir + "/s.pbrt") << scene;
   auto r = run_sweep("import " + dir + "/s.pbrt -o " + dir + "/s.json --strict");
+  INFO(r.err);
   CHECK(r.exit_code == 2);
-  CHECK(r.err.find("s.pbrt:4:1: PixelFilter (default \"gaussian\") approximated") != std::string::npos);
+  CHECK(r.err.find("s.pbrt:4:") != std::string::npos);
+  CHECK(r.err.find("approximated") != std::string::npos);
+  CHECK(r.err.find("refused by --strict") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir + "/s.json"));
 }

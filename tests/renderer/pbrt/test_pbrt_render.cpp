@@ -52,23 +52,30 @@ std::array<double, 3> sweep_light_round_trip() {
   return mean_rgb(render_json(j, 256));
 }
 
-void check_cornell(const std::string& file, const double* pbrt) {
-  Image img = render_json(imported(file), 32);
+// spp 32 (the default suite) or 1024 (heavy, pbrt's own count). Measured over four seeds at 32 spp,
+// the frame mean's standard deviation is 0.014 / 0.038 / 0.11 % in R / G / B (blue is dim, and a
+// third of it comes from the light's edge pixels, where the filter weights vary most); at 1024 spp
+// it is 1/sqrt(32) of that, 0.02 % in B.
+void check_cornell(const std::string& file, const double* pbrt, int spp) {
+  Image img = render_json(imported(file), spp);
   auto m = mean_rgb(img);
   auto light = sweep_light_round_trip();
+  const bool full = spp >= 1024;
   for (int c = 0; c < 3; ++c) {
     double rel = m[c] / pbrt[c] - 1;
-    // The emitter's upsampling alone: Sweep's RGB-to-spectrum table returns 0.05 / 0.2 / 0.6 % less
-    // of R / G / B than it is given, pbrt's 0 / 0.03 / 0.17 % (issue #16 replaces Sweep's table).
+    // The emitter's upsampling alone: Sweep's fit returns the RGB it is given to 1e-4 (#16; its
+    // old table lost 0.05 / 0.2 / 0.6 % of R / G / B), pbrt's table loses 0 / 0.03 / 0.17 %.
     double emitter = light[c] / kPbrtLight[c] - 1;
-    INFO(file << " channel " << c << ": Sweep " << m[c] << ", pbrt " << pbrt[c] << ", relative " << rel
+    INFO(file << " at " << spp << " spp, channel " << c << ": Sweep " << m[c] << ", pbrt " << pbrt[c] << ", relative " << rel
               << ", emitter ratio " << emitter);
-    // Divided by the emitters' ratio, the images agree: 0.15 % is ~7 sigma of the 32-spp mean
-    // (per-pixel noise ~6 % at 32 spp over 65536 pixels: 0.02 %) and far below any mistranslation
-    // (a wrong fov, filter radius, handedness or light side moves the mean by percent).
-    CHECK(std::fabs((1 + rel) / (1 + emitter) - 1) < 0.0015);
-    // Uncorrected: the issue's 0.25 % for R and G; B waits for #16 (measured -0.45 % at 1024 spp).
-    CHECK(std::fabs(rel) < (c == 2 ? 0.006 : 0.0025));
+    // Divided by the emitters' ratio, the images agree (measured at 1024 spp: 0.01 / 0.02 / 0.05 %):
+    // 0.15 % is far below any mistranslation (a wrong fov, filter radius, handedness or light side
+    // moves the mean by percent) and above 3.5 sigma of the mean, except B at 32 spp (0.5 %).
+    CHECK(std::fabs((1 + rel) / (1 + emitter) - 1) < (c == 2 && !full ? 0.005 : 0.0015));
+    // Uncorrected: the issue's 0.25 % per channel at 1024 spp (measured +0.01 / +0.05 / +0.23 %; most
+    // of B's is pbrt's own, whose table renders this light 0.17 % low; before #16 B was -0.45 %).
+    // At 32 spp B's noise allows only 0.23 % + 3.5 sigma = 0.6 %.
+    CHECK(std::fabs(rel) < (c == 2 && !full ? 0.006 : 0.0025));
   }
 }
 
@@ -86,11 +93,16 @@ double view_factor(double x, double z, double a, double h) {
 }  // namespace
 
 TEST_CASE("pbrt cornell_static imported matches pbrt-v4's mean RGB", "[pbrt][render]") {
-  check_cornell("cornell_static.pbrt", kPbrtStatic);
+  check_cornell("cornell_static.pbrt", kPbrtStatic, 32);
 }
 
 TEST_CASE("pbrt cornell_motion imported matches pbrt-v4's mean RGB", "[pbrt][render]") {
-  check_cornell("cornell_motion.pbrt", kPbrtMotion);
+  check_cornell("cornell_motion.pbrt", kPbrtMotion, 32);
+}
+
+TEST_CASE("pbrt cornell scenes at pbrt's 1024 spp: mean RGB within 0.25 percent per channel", "[pbrt][render][heavy]") {
+  check_cornell("cornell_static.pbrt", kPbrtStatic, 1024);
+  check_cornell("cornell_motion.pbrt", kPbrtMotion, 1024);
 }
 
 TEST_CASE("pbrt room: direct light on the floor is rho L F with F the analytic view factor", "[pbrt][render]") {

@@ -230,7 +230,12 @@ TEST_CASE("pbrt textures, instances, film, sampler and integrator", "[pbrt]") {
   CHECK(r.scene["film"]["buckets"] == 16);  // pbrt-v4's nbuckets default over 360-830 nm
   // pbrt's default filter when PixelFilter is absent: Gaussian, radius 1.5, sigma 0.5 (filters.cpp).
   auto g = tr("Shape \"sphere\"\n", "WorldBegin\n");
-  CHECK(g.scene["film"]["filter"] == nlohmann::json({{"type", "gaussian"}, {"radius", 1.5}, {"sigma", 0.5}}));
+  CHECK(g.scene["film"]["filter"] == nlohmann::json({{"type", "gaussian_pbrt"}, {"radius", 1.5}, {"sigma", 0.5}}));
+  // pbrt-v4's other filters map to their Sweep namesakes with pbrt's defaults (filters.cpp).
+  auto filter_of = [&](const std::string& f) { return tr("Shape \"sphere\"\n", "PixelFilter " + f + "\nWorldBegin\n").scene["film"]["filter"]; };
+  CHECK(filter_of("\"mitchell\"") == nlohmann::json({{"type", "mitchell"}, {"radius", 2.0}, {"b", 1.0 / 3}, {"c", 1.0 / 3}}));
+  CHECK(filter_of("\"sinc\" \"float tau\" 2") == nlohmann::json({{"type", "lanczos"}, {"radius", 4.0}, {"tau", 2.0}}));
+  CHECK(filter_of("\"triangle\"") == nlohmann::json({{"type", "tent"}, {"radius", 2.0}}));
   CHECK(error_of("ObjectInstance \"none\"\n") == "t.pbrt:5:1: no object named \"none\"");
 }
 
