@@ -65,15 +65,9 @@ void EmbreeScene::build(const std::vector<SceneObject>& objects) {
 }
 
 namespace {
-// Embree asserts (aborts) on a ray it cannot trace: a non-finite origin or direction, or an origin
-// beyond about 1.8e18. Scene values that are each valid can combine into one (an aperture of 1e30 m,
-// a chain of large transforms), so every ray is checked here, where all of them pass, and such a
-// ray misses. Six comparisons a ray.
-bool traceable(Vec3 o, Vec3 d) {
-  constexpr float kMax = 1e18f;
-  return std::abs(o.x) < kMax && std::abs(o.y) < kMax && std::abs(o.z) < kMax && std::isfinite(d.x) && std::isfinite(d.y) &&
-         std::isfinite(d.z);
-}
+// Every ray is checked here, where all of them pass, and one Embree cannot trace misses (ray.h).
+// Six comparisons a ray.
+bool traceable(Vec3 o, Vec3 d) { return ray_traceable(o, d); }
 }  // namespace
 
 bool EmbreeScene::intersect(const Ray& r, SurfaceHit& h) const {

@@ -10,6 +10,16 @@ struct Ray {
   float time = 0.5f;  // normalised exposure time in [0, 1], as Embree takes it
 };
 
+// Embree asserts (aborts) on a ray it cannot trace: a non-finite origin or direction, or an origin
+// beyond about 1.8e18. Scene values that are each valid can combine into one (an aperture of 1e30 m,
+// a chain of large transforms): the scene loader refuses a camera whose rays are such, and the
+// tracer lets any other such ray miss.
+inline bool ray_traceable(Vec3 o, Vec3 d) {
+  constexpr float kMax = 1e18f;
+  return std::abs(o.x) < kMax && std::abs(o.y) < kMax && std::abs(o.z) < kMax && std::isfinite(d.x) && std::isfinite(d.y) &&
+         std::isfinite(d.z);
+}
+
 struct SurfaceHit {
   float t = 0;
   Vec3 p;        // world position

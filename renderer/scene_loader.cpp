@@ -30,6 +30,34 @@ std::string hex_hash(const std::string& s) {
   return buf;
 }
 
+// A camera whose parameters each pass their own checks can still combine into rays Embree cannot
+// trace (ray.h): an aperture of 1e30 m, an f-number of 1e-30. Probe the extremes of every sample
+// dimension (film corners and centre, lens corners and centre, start, middle and end of the
+// exposure): the origin moves linearly with the lens and the time, so the extremes bound it.
+void refuse_untraceable_camera(const Camera& cam, int width, int height, const std::string& file) {
+  const float xs[3] = {0.f, 0.5f * float(width), float(width)}, ys[3] = {0.f, 0.5f * float(height), float(height)};
+  const float us[3] = {0.f, 0.5f, 0.99999f}, ts[3] = {0.f, 0.5f, 0.99999f};
+  for (float x : xs)
+    for (float y : ys)
+      for (float u : us)
+        for (float v : us)
+          for (float t : ts) {
+            CameraSample s;
+            s.film = {x, y};
+            s.lens = {u, v};
+            s.time = t;
+            auto r = cam.generate_ray(s);
+            if (!r || ray_traceable(r->ray.o, r->ray.d)) continue;
+            char msg[256];
+            std::snprintf(msg, sizeof msg,
+                          "the parameters combine into rays that cannot be traced (origin %.3g %.3g %.3g, direction %.3g %.3g %.3g): "
+                          "an aperture, focal length or transform far out of range",
+                          double(r->ray.o.x), double(r->ray.o.y), double(r->ray.o.z), double(r->ray.d.x), double(r->ray.d.y),
+                          double(r->ray.d.z));
+            throw InputError(located(file, "camera", msg));
+          }
+}
+
 // film.filter: see renderer/pixel_filter.h for the definitions; the defaults are pbrt-v4's for its
 // filters (gaussian_pbrt, mitchell, lanczos), so a pbrt scene's filter carries over by name.
 PixelFilter parse_filter(Params& p) {
@@ -215,6 +243,7 @@ std::unique_ptr<Scene> load_scene_json(json j, const std::string& file) {
   {
     Params cp = root.child("camera");
     scene->camera = make_camera(cp, {scene->film.width, scene->film.height});
+    refuse_untraceable_camera(*scene->camera, scene->film.width, scene->film.height, file);
   }
   const float T = scene->camera->exposure();
 

@@ -76,6 +76,10 @@ TEST_CASE("malformed scenes and flags: one-line error, exit code 2, no output", 
       {"NaN through --set", "", "--set camera.fov=nan", "camera.fov: expected a number"},
       {"--set into a missing array element", "", "--set objects[7].name=x", "objects.7"},
       {"negative spp", "", "--spp -3", "--spp"},
+      // Each value fits its own check; together they give ray origins of 1e30 m, which Embree would
+      // abort on (the tracer lets such rays miss; the loader refuses the camera first).
+      {"an aperture that combines into untraceable rays", "", "--set camera.aperture_radius=1e30",
+       "camera: the parameters combine into rays that cannot be traced"},
       {"radius that underflows a float", replace(g, "\"radius\": 0.5", "\"radius\": 1e-50"), "", "objects[0].shape.radius: value 1e-50 does not fit a float"},
       {"radius that overflows a float", replace(g, "\"radius\": 0.5", "\"radius\": 1e39"), "", "objects[0].shape.radius: value 1e+39 does not fit a float"},
       {"vector entry that overflows a float", replace(g, "\"center\": [0, 0, -2]", "\"center\": [0, 1e39, -2]"), "", "objects[0].shape.center[1]"},
