@@ -25,6 +25,17 @@ include(GNUInstallDirs)
 # -fno-semantic-interposition: the core is a shared library, and without it every call between two
 # of its own functions would go through the PLT and could not be inlined.
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -mavx2 -mfma -fno-math-errno -fno-semantic-interposition)
+# Fuzzing (scripts/fuzz): with clang (Debian's clang-14 and libclang-rt-14-dev), everything is built
+# with AddressSanitizer, UndefinedBehaviorSanitizer (every report fatal) and libFuzzer's coverage,
+# and tests/fuzz/ gives the fuzz targets. A separate build tree; the default build is unchanged.
+option(SWEEP_FUZZ "Build the libFuzzer targets of tests/fuzz with ASan and UBSan (clang only)" OFF)
+if(SWEEP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SWEEP_FUZZ needs clang (scripts/fuzz configures clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
@@ -142,6 +153,7 @@ install(FILES ${CMAKE_BINARY_DIR}/SweepConfig.cmake ${CMAKE_BINARY_DIR}/SweepCon
 # ctest label "heavy" and are left out of the default run (README: ctest -L heavy runs them).
 enable_testing()
 file(GLOB_RECURSE SWEEP_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+list(FILTER SWEEP_TEST_SOURCES EXCLUDE REGEX "/tests/fuzz/")  # libFuzzer targets, below
 # catch_discover_tests hands test names to CMake as a list, and a '[', ']' or ';' in a name breaks it
 # (tests silently merge into one): refuse such names here rather than lose tests.
 foreach(_f ${SWEEP_TEST_SOURCES})
@@ -208,3 +220,16 @@ set_tests_properties(python_sweep_data PROPERTIES ENVIRONMENT "SWEEP_BUILD_DIR=$
 # The layering rule, as a test: no core file includes a CLI or bench header, and nothing under
 # renderer/ includes a plugin folder.
 add_test(NAME layers COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/scripts/cmake/check_layers.cmake)
+
+# --- libFuzzer targets (-DSWEEP_FUZZ=ON, scripts/fuzz): one executable per tests/fuzz/fuzz_*.cpp.
+if(SWEEP_FUZZ)
+  file(GLOB SWEEP_FUZZ_SOURCES CONFIGURE_DEPENDS tests/fuzz/fuzz_*.cpp)
+  foreach(_src ${SWEEP_FUZZ_SOURCES})
+    get_filename_component(_name ${_src} NAME_WE)
+    add_executable(${_name} ${_src})
+    target_link_libraries(${_name} PRIVATE sweep_core)
+    target_link_options(${_name} PRIVATE -fsanitize=fuzzer)
+    set_target_properties(${_name} PROPERTIES BUILD_RPATH "\$ORIGIN")
+    add_dependencies(${_name} sweep_oiio)
+  endforeach()
+endif()

@@ -8,6 +8,28 @@
 
 namespace sweep::pbrt {
 
+namespace {
+// Well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, at most U+10FFFF).
+bool valid_utf8(const std::string& s) {
+  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
+  const size_t n = s.size();
+  for (size_t i = 0; i < n;) {
+    unsigned c = p[i];
+    size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    if (len == 0 || i + len > n) return false;
+    unsigned cp = len == 1 ? c : len == 2 ? (c & 0x1F) : len == 3 ? (c & 0x0F) : (c & 0x07);
+    for (size_t k = 1; k < len; ++k) {
+      if ((p[i + k] & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (p[i + k] & 0x3F);
+    }
+    const unsigned min[5] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < min[len] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += len;
+  }
+  return true;
+}
+}  // namespace
+
 void fail_at(const Loc& at, const std::string& message) { throw InputError(at.str() + ": " + message); }
 
 char Lexer::advance() {
@@ -84,6 +106,8 @@ Token Lexer::next() {
       }
       t.text += s;
     }
+    // Strings become JSON strings (file names, material names), which must be UTF-8.
+    if (!valid_utf8(t.text)) fail_at(t.loc, "a string that is not valid UTF-8");
     return t;
   }
   t.kind = TokenKind::Word;

@@ -91,6 +91,13 @@ TEST_CASE("pbrt parser: errors are one line with file, line and column", "[pbrt]
   CHECK(error_of("Shape \"s\" \"bool b\" maybe") == "t.pbrt:1:20: expected true or false for \"bool b\", got maybe");
   CHECK(error_of("Shape \"s\" \"float r\" [1 [2]]") == "t.pbrt:1:24: '[' inside an array");
   CHECK(error_of("ActiveTransform \"All\"") == "t.pbrt:1:17: ActiveTransform expects StartTime, EndTime or All, got \"All\"");
+  // Strings become JSON strings: bytes that are not UTF-8 (found by fuzz_pbrt: the JSON writer threw
+  // past the one-line errors) are refused where they are; well-formed UTF-8 passes.
+  CHECK(error_of("Texture \"t\" \"spectrum\" \"imagemap\" \"string filename\" \"a\x82.png\"") ==
+        "t.pbrt:1:53: a string that is not valid UTF-8");
+  CHECK(error_of("Shape \"\xc0\xaf\"") == "t.pbrt:1:7: a string that is not valid UTF-8");      // overlong '/'
+  CHECK(error_of("Shape \"\xed\xa0\x80\"") == "t.pbrt:1:7: a string that is not valid UTF-8");  // a surrogate
+  CHECK(error_of("Shape \"caf\xc3\xa9\"").find("UTF-8") == std::string::npos);
 }
 
 TEST_CASE("pbrt parser: Include and Import relative to the including file, with cycles and depth refused", "[pbrt]") {
