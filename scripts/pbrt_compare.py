@@ -7,7 +7,7 @@ SWEEP_A is Sweep's render at pbrt's settings (1024 spp); SWEEP_B a second render
 (`--seed 1`) and R = spp(A)/spp(B) (e.g. 4 for 256 spp): their per-pixel difference measures
 Sweep's Monte Carlo noise without a model, block by block (var(A − B) = σ_A²(1 + R)). pbrt's render
 is taken to have the same noise per block as A (same spp, same estimator; pbrt's README in
-../shared/pbrt-renders states ~1 % per pixel on the walls).
+pbrt-v4's renders have ~1 % per pixel on the walls at 1024 spp).
 
 Prints the mean RGB of A and of pbrt's render and their relative difference, then for 8×8-pixel
 blocks the z-score of each block mean, (A − pbrt) / σ with σ² = 2 σ_A,block². Blocks within one block of a pixel brighter than
