@@ -44,6 +44,7 @@ void check_preview(const Opts& o) {
 int run(const Opts& o) {
   check_output_path(o.output);
   check_preview(o);
+  if (!o.no_preview) load_image_module();
   auto scene = load_scene(o.scene, o.sets);
   RenderOptions ro;
   ro.spp = o.spp;

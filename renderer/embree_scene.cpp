@@ -20,6 +20,9 @@ RTCDevice embree_device() {
     RTCDevice d = rtcNewDevice(nullptr);
     if (!d) throw std::runtime_error("cannot create the Embree device");
     rtcSetDeviceErrorFunction(d, [](void*, RTCError code, const char* str) {
+      // Out of memory is the input's size (a mesh too big for the memory there is): the CLI's
+      // one-line exit-2 "not enough memory" path, like any other failed allocation.
+      if (code == RTC_ERROR_OUT_OF_MEMORY) throw std::bad_alloc();
       if (code != RTC_ERROR_NONE) throw std::runtime_error(std::string("Embree: ") + (str ? str : "error"));
     }, nullptr);
     return d;

@@ -266,6 +266,8 @@ const OiioModule& oiio() {
       const char* e = dlerror();
       errors += ' ';
       errors += e ? std::string(e) : c + ": missing symbols";
+      // The loader could not map the module's libraries: memory, not a broken install.
+      if (e && (std::strstr(e, "failed to map segment") || std::strstr(e, "Cannot allocate memory"))) throw std::bad_alloc();
     }
     throw std::runtime_error("cannot load the OpenImageIO module libsweep_oiio.so:" + errors);
   }();
@@ -486,5 +488,7 @@ void write_bytes_file(const std::string& path, const void* data, size_t size) {
 void write_text_file(const std::string& path, const std::string& text) {
   write_bytes_file(path, text.data(), text.size());
 }
+
+void load_image_module() { oiio(); }
 
 }  // namespace sweep

@@ -40,6 +40,9 @@ Image read_image(const std::string& path);
 // The decoded-size limit of read_image in GiB: SWEEP_MAX_IMAGE_GIB, default 2 (a 16384² RGBA float
 // image is 4 GiB; FFT-based post-processing needs several times its input).
 double max_image_gib();
+// Loads the OpenImageIO module now (it is otherwise loaded on first use): a command that will write
+// a PNG preview after a long, memory-hungry render maps its ~260 libraries before it allocates.
+void load_image_module();
 // "" if every value is finite, else a message naming the first non-finite pixel and channel.
 std::string first_nonfinite_pixel(const Image& img);
 class Params;

@@ -187,7 +187,11 @@ std::unique_ptr<Scene> load_scene_json(json j, const std::string& file) {
   auto scene = std::make_unique<Scene>();
   scene->file = file;
   scene->resolved = j;
-  scene->hash = hex_hash(j.dump());
+  try {
+    scene->hash = hex_hash(j.dump());
+  } catch (const json::type_error&) {  // a string that is not UTF-8 (from a caller's JSON value)
+    throw InputError(file + ": a string in the scene is not valid UTF-8");
+  }
   Params root(scene->resolved, file, "");
   // Plugins first: the rest of the scene may name what they register.
   if (root.has("plugins")) {
