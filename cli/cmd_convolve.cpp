@@ -29,7 +29,7 @@ CommandRegistration reg("convolve", "Blur an image with a PSF (circular or padde
     Boundary b = parse_boundary(o->boundary, "--boundary");
     if (b == Boundary::Taper) throw InputError("--boundary: taper is a deconvolution boundary; use periodic or pad");
     if (o->threads < 0) throw InputError("--threads: expected a count >= 0, got " + std::to_string(o->threads));
-    require_output_directory(o->output, "--output");
+    require_output_file(o->output, "--output", {".exr"});
     set_fft_threads(o->threads);
     Image img = read_input_image(o->input);
     Plane psf = read_psf(o->psf);

@@ -59,7 +59,7 @@ CommandRegistration reg("deconvolve", "Deconvolve an image with a PSF (Wiener or
     if (o->iterations < 1) throw InputError("--iterations: expected a count >= 1, got " + std::to_string(o->iterations));
     if (o->threads < 0) throw InputError("--threads: expected a count >= 0, got " + std::to_string(o->threads));
     d.rl_iterations = o->iterations;
-    require_output_directory(o->output, "--output");
+    require_output_file(o->output, "--output", {".exr"});
     set_fft_threads(o->threads);
     Image blurred = read_input_image(o->input);
     Plane psf = read_psf(o->psf);

@@ -26,12 +26,17 @@ CommandRegistration reg("import", "Translate a pbrt-v4 scene (.pbrt) into a Swee
   app.add_flag("--report", o->report, "Print what became of every directive and parameter");
   app.add_flag("--strict", o->strict, "Refuse anything approximated or ignored");
   return [o]() {
-    require_output_directory(o->output, "--output");
-    if (std::filesystem::path(o->output).extension() != ".json") throw InputError(o->output + ": output must be a .json file");
+    require_output_file(o->output, "--output", {".json"});
     std::string folder = std::filesystem::path(o->output).parent_path().string();
     pbrt::ImportResult r = pbrt::import_pbrt(o->scene, {folder.empty() ? "." : folder, o->strict, o->scene});
-    // The loader validates the translation (paths resolve against the output's folder).
-    load_scene_json(r.scene, o->output, {});
+    // The loader validates the translation (paths resolve against the output's folder). Its
+    // messages name the output and a JSON path in it; the output is not written when it fails, so
+    // the message leads with the pbrt file the user gave.
+    try {
+      load_scene_json(r.scene, o->output, {});
+    } catch (const InputError& e) {
+      throw InputError(o->scene + ": its translation does not load (nothing written): " + e.what());
+    }
     write_text_file(o->output, r.scene.dump(1) + "\n");
     if (o->report) std::cout << pbrt::format_report(r.report);
     return kExitOk;

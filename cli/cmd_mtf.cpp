@@ -103,9 +103,9 @@ CommandRegistration reg("mtf", "Focus-sweep squared MTFs and the paper's figures
   app.add_option("--csv", o->csv, "Write CSV here");
   app.add_option("--plot", o->plot, "Draw a PNG here (calls /usr/bin/python3 scripts/plot_mtf.py)");
   return [o]() {
-    require_output_directory(o->out, "-o");
-    require_output_directory(o->csv, "--csv");
-    require_output_directory(o->plot, "--plot");
+    require_output_file(o->out, "-o", {".json"});
+    require_output_file(o->csv, "--csv", {".csv"});
+    require_output_file(o->plot, "--plot", {".png"});
     std::string text, csv;
     if (o->table1) {
       double A = parse_finite("--A", o->A), w = parse_finite("--w", o->w), T = parse_finite("--T", o->T),

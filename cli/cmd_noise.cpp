@@ -28,7 +28,7 @@ CommandRegistration reg("noise", "Add Gaussian (and Poisson) noise, deterministi
     p.gaussian_sigma = require_finite_nonnegative(o->gaussian, "--gaussian");
     if (photons->count()) p.poisson_photons = require_finite_positive(o->photons, "--poisson");
     p.seed = o->seed;
-    require_output_directory(o->output, "--output");
+    require_output_file(o->output, "--output", {".exr"});
     Image img = read_input_image(o->input);
     add_noise(img, p);
     write_exr(o->output, img);

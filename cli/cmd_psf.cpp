@@ -46,6 +46,7 @@ CommandRegistration reg("psf", "Analytic focus-sweep PSF of a bokeh (paper Eq. 1
   app.add_option("--set", o->sets, "Override a value of the --from-scene scene by its JSON path")->take_all()->needs(from);
   for (const char* flag : {"--bokeh", "--A", "--w", "--T", "--s", "--m"}) from->excludes(app.get_option(flag));
   return [o]() {
+    require_output_file(o->out, "--output", {".exr"});
     PsfParams p;
     if (!o->scene.empty()) {
       fill_from_scene(*o, p);

@@ -25,8 +25,7 @@ struct Opts {
 };
 
 void check_output_path(const std::string& out) {
-  require_output_directory(out, "--output");
-  if (std::filesystem::path(out).extension() != ".exr") throw InputError(out + ": output must be an .exr file");
+  require_output_file(out, "--output", {".exr"});
 }
 
 // The preview is checked with the EXR, before the render, so that a bad --preview cannot fail
@@ -35,10 +34,7 @@ void check_preview(const Opts& o) {
   if (o.preview_exposure != "auto" && std::abs(parse_finite("--preview-exposure", o.preview_exposure)) > 64)
     throw InputError("--preview-exposure: expected a finite number of stops in [-64, 64], or auto");
   if (o.no_preview || o.preview.empty()) return;
-  require_output_directory(o.preview, "--preview");
-  std::string ext = std::filesystem::path(o.preview).extension().string();
-  for (auto& c : ext) c = char(std::tolower((unsigned char)c));
-  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg") throw InputError("--preview " + o.preview + ": preview must be a .png (or .jpg) file");
+  require_output_file(o.preview, "--preview", {".png", ".jpg", ".jpeg"});
 }
 
 int run(const Opts& o) {

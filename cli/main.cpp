@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -34,6 +35,24 @@ void describe_options(CLI::App& sub) {
     if (opt->get_type_name() == "TEXT" && is_number(d)) opt->type_name("NUMBER");
     if (opt->get_type_name() == "TEXT" && d.find(',') != std::string::npos) opt->type_name("X,Y");
   }
+}
+
+// Every message is one line whatever it quotes: a key, a path or a value with a newline or other
+// control character in it (JSON allows "\n" in a key; a file name may hold one) is shown escaped,
+// as \n, \r, \t or \xNN.
+std::string printable_line(const std::string& s) {
+  std::string out;
+  for (unsigned char c : s) {
+    if (c == '\n') out += "\\n";
+    else if (c == '\r') out += "\\r";
+    else if (c == '\t') out += "\\t";
+    else if (c < 0x20 || c == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    } else out += char(c);
+  }
+  return out;
 }
 
 }  // namespace
@@ -71,7 +90,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // One line, like every other input error (CLI11 would add a second line of advice).
-    std::fprintf(stderr, "sweep: error: %s (see sweep --help)\n", e.what());
+    std::fprintf(stderr, "sweep: error: %s (see sweep --help)\n", printable_line(e.what()).c_str());
     return kExitBadInput;
   }
   remove_temporaries_on_signals();
@@ -80,14 +99,14 @@ int main(int argc, char** argv) {
     for (auto& [sub, action] : actions)
       if (sub->parsed()) return action();
   } catch (const InputError& e) {
-    std::fprintf(stderr, "sweep: error: %s\n", e.what());
+    std::fprintf(stderr, "sweep: error: %s\n", printable_line(e.what()).c_str());
     return kExitBadInput;
   } catch (const std::bad_alloc&) {
     // An input whose size no up-front check foresaw: still the input's doing, and one line.
     std::fprintf(stderr, "sweep: error: not enough memory for this input\n");
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "sweep: internal error: %s\n", e.what());
+    std::fprintf(stderr, "sweep: internal error: %s\n", printable_line(e.what()).c_str());
     return kExitInternal;
   }
   return kExitInternal;

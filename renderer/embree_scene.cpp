@@ -6,7 +6,9 @@
 #include <xmmintrin.h>
 
 #include <mutex>
+#include <new>
 #include <stdexcept>
+#include <string>
 
 namespace sweep {
 
@@ -18,7 +20,14 @@ void set_embree_thread_flags() {
 RTCDevice embree_device() {
   static RTCDevice device = [] {
     RTCDevice d = rtcNewDevice(nullptr);
-    if (!d) throw std::runtime_error("cannot create the Embree device");
+    if (!d) {
+      // Under a memory limit (ulimit -v ~0.5 GiB) the device's first arenas cannot be mapped: that
+      // is the machine's memory, reported as such (exit 2, "not enough memory"), not a bug.
+      // (rtcGetDeviceError clears the code it returns, so it is read once.)
+      RTCError code = rtcGetDeviceError(nullptr);
+      if (code == RTC_ERROR_OUT_OF_MEMORY) throw std::bad_alloc();
+      throw std::runtime_error("cannot create the Embree device (error " + std::to_string(int(code)) + ")");
+    }
     rtcSetDeviceErrorFunction(d, [](void*, RTCError code, const char* str) {
       // Out of memory is the input's size (a mesh too big for the memory there is): the CLI's
       // one-line exit-2 "not enough memory" path, like any other failed allocation.

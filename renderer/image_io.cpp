@@ -2,6 +2,7 @@
 
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -28,6 +29,7 @@
 #include <OpenEXR/ImfStringAttribute.h>
 
 #include "renderer/error.h"
+#include "renderer/input_file.h"
 #include "renderer/install_paths.h"
 #include "renderer/params.h"
 
@@ -56,6 +58,19 @@ void require_output_directory(const std::string& path, const std::string& flag) 
   std::error_code ec;
   if (!fs::is_directory(p.has_parent_path() ? p.parent_path() : fs::path("."), ec))
     throw InputError(flag + ": cannot write \"" + path + "\": directory does not exist");
+}
+
+void require_output_file(const std::string& path, const std::string& flag, std::initializer_list<const char*> extensions) {
+  if (path.empty()) return;
+  require_output_directory(path, flag);
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::string allowed;
+  for (const char* e : extensions) {
+    if (ext == e) return;
+    allowed += std::string(allowed.empty() ? "" : " or ") + e;
+  }
+  throw InputError(flag + " " + path + ": the file name must end in " + allowed);
 }
 
 namespace {
@@ -248,8 +263,23 @@ struct OiioModule {
   bool (*probe)(const char*, int*, int*, int*, std::string*) = nullptr;
 };
 
+// The module and its ~260 libraries take about 420 MiB of address space, and some of their static
+// initialisers (OpenImageIO's ustring table) allocate: under an address-space limit that leaves
+// less, one throws bad_alloc out of dlopen's initialiser call, which nothing can catch, and the
+// process aborts (seen at `prlimit --as` of 416-480 MiB). So the room is reserved and released
+// first (an unbacked PROT_NONE mapping costs nothing); without it the module is not loaded and
+// the command ends as any other allocation failure does.
+constexpr size_t kOiioModuleAddressSpace = size_t(512) << 20;
+
+void require_room_for_oiio_module() {
+  void* p = mmap(nullptr, kOiioModuleAddressSpace, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+  if (p == MAP_FAILED) throw std::bad_alloc();
+  munmap(p, kOiioModuleAddressSpace);
+}
+
 const OiioModule& oiio() {
   static const OiioModule m = [] {
+    require_room_for_oiio_module();
     // Beside libsweep.so, in the build tree and the install tree alike (renderer/install_paths.h).
     std::vector<std::string> candidates = {library_dir() + "/libsweep_oiio.so"};
     std::string errors;
@@ -305,8 +335,7 @@ std::string first_nonfinite_pixel(const Image& img) {
 }
 
 Image read_image(const std::string& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw InputError(path + ": cannot read image: no such file");
+  if (std::string why = input_file_problem(path); !why.empty()) throw InputError(path + ": cannot read image: " + why);
   if (has_exr_extension(path)) return read_exr(path);
   Image img;
   std::string err;

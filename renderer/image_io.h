@@ -2,6 +2,7 @@
 // Every write goes to a temporary file beside the target and is renamed when complete, so a failed
 // or interrupted command never leaves a partial output under the requested name.
 #pragma once
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,11 @@ float auto_preview_exposure(const Image& rgb);
 // An output must be writable where it is asked for: its folder must exist. Checked by every
 // command before it computes anything. An empty path (an optional output not asked for) passes.
 void require_output_directory(const std::string& path, const std::string& flag);
+// The one rule for output names, in every command: the folder must exist, and the name's
+// extension, compared without regard to case, must be one of `extensions` (".exr" where the
+// command writes EXR data), so that a name never claims one format while the bytes are another.
+// The message names the flag, the path and the extensions allowed. An empty path passes.
+void require_output_file(const std::string& path, const std::string& flag, std::initializer_list<const char*> extensions);
 
 // SIGINT and SIGTERM remove every AtomicOutput temporary still open, print one line and exit
 // 130 / 143, so an interrupted command leaves neither a partial output nor a stray temporary.

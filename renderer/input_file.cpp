@@ -11,6 +11,15 @@
 
 namespace sweep {
 
+std::string input_file_problem(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return errno == ENOENT || errno == ENOTDIR ? "file not found" : std::strerror(errno);
+  if (S_ISDIR(st.st_mode)) return "is a directory, not a file";
+  if (!S_ISREG(st.st_mode)) return "not a regular file (a device, FIFO or socket)";
+  if (st.st_size == 0) return "empty file (size 0)";
+  return "";
+}
+
 std::string read_text_input(const std::string& path, const std::string& what, size_t max_bytes) {
   // O_NONBLOCK: opening a FIFO with no writer returns at once instead of blocking, and the fstat
   // below then refuses it.
@@ -63,10 +72,14 @@ nlohmann::json parse_json_input(const std::string& text, const std::string& wher
     throw InputError(where + ": JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
   try {
     return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error (bad syntax) and out_of_range (a number beyond a double, 1e400). The library's
+    // "[json.exception.KIND.ID] " prefix goes, and so does all but the start of a huge token it
+    // quotes (a 200000-digit number stays a readable line).
     std::string msg = e.what();
-    auto pos = msg.find("parse error");
-    throw InputError(where + ": invalid JSON: " + (pos == std::string::npos ? msg : msg.substr(pos)));
+    if (auto close = msg.find("] "); msg.rfind("[json.exception", 0) == 0 && close != std::string::npos) msg = msg.substr(close + 2);
+    if (msg.size() > 200) msg = msg.substr(0, 197) + "...";
+    throw InputError(where + ": invalid JSON: " + msg);
   }
 }
 

@@ -15,6 +15,13 @@ constexpr size_t kMaxTextInputBytes = size_t(64) << 20;  // 64 MiB: far above an
 constexpr size_t kMaxMeshInputBytes = size_t(1) << 30;  // 1 GiB of OBJ text: ~10^7 triangles
 constexpr int kMaxJsonDepth = 64;                        // scenes nest about 6 deep
 
+// Why `path` cannot be an input file that a library opens by name (OpenEXR, OpenImageIO), or ""
+// if it can: it must exist, be a regular file (not a FIFO, device, socket or folder) and hold at
+// least one byte. /proc's pseudo-files are "regular" with size 0, and one of them (/proc/kmsg)
+// blocks its reader forever; no image is empty, so size 0 is refused outright. The one check for
+// every binary input (Params::get_file, read_image).
+std::string input_file_problem(const std::string& path);
+
 // The whole file; `what` names it in messages ("scene file", "IOR table").
 std::string read_text_input(const std::string& path, const std::string& what, size_t max_bytes = kMaxTextInputBytes);
 // Parses JSON text, refusing nesting deeper than kMaxJsonDepth; `where` prefixes messages.

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "renderer/input_file.h"
+
 namespace sweep {
 
 std::string Range::describe() const {
@@ -166,8 +168,7 @@ std::string Params::get_file(const std::string& key) {
   std::string name = get_string(key);
   std::filesystem::path p(name);
   if (p.is_relative() && !file_.empty()) p = std::filesystem::path(file_).parent_path() / p;
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(p, ec)) fail(key, "file not found: " + p.string());
+  if (std::string why = input_file_problem(p.string()); !why.empty()) fail(key, why + ": " + p.string());
   return p.string();
 }
 

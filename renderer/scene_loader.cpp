@@ -167,6 +167,8 @@ void apply_override(json& scene, const std::string& assignment, const std::strin
     throw InputError(fail + "value nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
   try {
     v = json::parse(value);
+  } catch (const json::out_of_range&) {  // 1e400: a number, but beyond a double
+    throw InputError(fail + "number out of range (beyond a double)");
   } catch (const json::parse_error&) {
     v = value;  // a bare word is a string: --set camera.bokeh.type=bowl
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <sstream>
 
 #include "renderer/error.h"
 #include "renderer/input_file.h"
@@ -206,16 +207,36 @@ DatasetSpec dataset_spec_from_json(json j, const std::string& file) {
     }
   }
   p.check_unused();
-  // Every item must resolve: check the first one's overrides against the base scene now.
+  // Every item must resolve before anything is rendered (on a cluster a bad item would only fail
+  // hours later): item 0, and items whose draws all sit at one point of their ranges, at the low
+  // end, the high end and through every choice of the longest choice list. A failure that only a
+  // combination of values inside the ranges causes is not caught here; render reports it per item.
   if (s.resolution && !s.pixel_pitch)
     fail(file, "resolution", "needs a base camera with sensor_width (the pixel pitch is kept)");
-  PlannedItem first = plan_item(s, 0, 1);
-  std::vector<std::string> all = s.set;
-  all.insert(all.end(), first.overrides.begin(), first.overrides.end());
-  try {
-    load_scene(s.scene, all);
-  } catch (const InputError& e) {
-    throw InputError(file + ": item 0 does not load: " + e.what());
+  auto must_load = [&](const PlannedItem& item, const std::string& what) {
+    std::vector<std::string> all = s.set;
+    all.insert(all.end(), item.overrides.begin(), item.overrides.end());
+    try {
+      load_scene(s.scene, all);
+    } catch (const InputError& e) {
+      throw InputError(file + ": " + what + " does not load: " + e.what());
+    }
+  };
+  must_load(plan_item(s, 0, 1), "item 0");
+  size_t choices = 1;
+  auto count_choices = [&](const std::optional<Distribution>& d) {
+    if (d && d->kind == Distribution::Kind::Choice) choices = std::max(choices, d->choices.size());
+  };
+  count_choices(s.spp), count_choices(s.resolution), count_choices(s.bokeh), count_choices(s.noise_sigma), count_choices(s.poisson_photons);
+  for (const auto& o : s.objects) count_choices(o.s), count_choices(o.speed), count_choices(o.direction_deg), count_choices(o.raster_x), count_choices(o.raster_y);
+  for (const auto& [path, d] : s.vary) count_choices(d);
+  std::vector<double> points = {0.0, 1.0 - 0x1p-53};
+  for (size_t i = 0; i < std::min<size_t>(choices, 8); ++i) points.push_back((double(i) + 0.5) / double(std::min<size_t>(choices, 8)));
+  for (double u : points) {
+    std::ostringstream what;
+    what << "the item with every draw at u = " << (u == 1.0 - 0x1p-53 ? std::string("1") : std::to_string(u).substr(0, 5))
+         << " of its range";
+    must_load(plan_item_at(s, 0, 1, u), what.str());
   }
   return s;
 }
@@ -224,13 +245,15 @@ json PlannedItem::to_json() const {
   return {{"id", id}, {"seed", seed}, {"shard", shard}, {"overrides", overrides}, {"noise", noise}};
 }
 
-PlannedItem plan_item(const DatasetSpec& s, int64_t id, int shards) {
+PlannedItem plan_item(const DatasetSpec& s, int64_t id, int shards) { return plan_item_at(s, id, shards, -1); }
+
+PlannedItem plan_item_at(const DatasetSpec& s, int64_t id, int shards, double fixed_u) {
   PlannedItem it;
   it.id = id;
   it.seed = item_seed(s.root_seed, uint64_t(id));
   it.shard = int(id % shards);
   uint64_t k = 0;
-  auto draw = [&](const Distribution& d) { return d.draw(item_uniform(it.seed, k++)); };
+  auto draw = [&](const Distribution& d) { return d.draw(fixed_u >= 0 ? fixed_u : item_uniform(it.seed, k++)); };
   if (s.spp) {
     json v = draw(*s.spp);
     it.overrides.push_back("sampler.spp=" + value_text(v));

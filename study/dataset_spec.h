@@ -74,5 +74,9 @@ struct PlannedItem {
 };
 
 PlannedItem plan_item(const DatasetSpec& spec, int64_t id, int shards);
+// The same item with every draw at the point `fixed_u` in [0, 1) of its distribution (all at the
+// low end, the high end, ...): the spec's validation loads such items (a negative fixed_u draws as
+// plan_item does).
+PlannedItem plan_item_at(const DatasetSpec& spec, int64_t id, int shards, double fixed_u);
 
 }  // namespace sweep::study

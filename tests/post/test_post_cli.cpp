@@ -11,6 +11,7 @@
 #include "post/convolve.h"
 #include "post_test_support.h"
 #include "renderer/image_io.h"
+#include "tests/support/scenes.h"
 
 using namespace sweep;
 using namespace sweep::post;
@@ -19,17 +20,17 @@ namespace fs = std::filesystem;
 namespace {
 
 struct Files {
-  test::TempDir dir;
+  post::test::TempDir dir;
   std::string image, psf;
   Files() {
     image = dir.file("image.exr");
     psf = dir.file("psf.exr");
     Image img(48, 40, {"B", "G", "R"});
-    Plane p = test::natural_like_image(48, 40, 13);
+    Plane p = post::test::natural_like_image(48, 40, 13);
     for (int c = 0; c < 3; ++c) img.set_plane(c, p.px);
     img.metadata["sweep:camera.A"] = 100;
     write_exr(image, img);
-    Plane k = test::disc_psf(2.0);
+    Plane k = post::test::disc_psf(2.0);
     Image kimg(k.width, k.height, {"Y"});
     kimg.data = k.px;
     write_exr(psf, kimg);
@@ -47,9 +48,9 @@ int count_lines(const std::string& s) {
 TEST_CASE("convolve, noise, deconvolve and metrics run end to end and keep the header", "[post][cli]") {
   Files f;
   std::string blurred = f.dir.file("blurred.exr"), noisy = f.dir.file("noisy.exr"), out = f.dir.file("out.exr");
-  REQUIRE(test::run_sweep("convolve '" + f.image + "' --psf '" + f.psf + "' --boundary periodic -o '" + blurred + "'").exit_code == 0);
-  REQUIRE(test::run_sweep("noise '" + blurred + "' --gaussian 0.001 --seed 3 -o '" + noisy + "'").exit_code == 0);
-  auto r = test::run_sweep("deconvolve '" + noisy + "' --psf '" + f.psf +
+  REQUIRE(post::test::run_sweep("convolve '" + f.image + "' --psf '" + f.psf + "' --boundary periodic -o '" + blurred + "'").exit_code == 0);
+  REQUIRE(post::test::run_sweep("noise '" + blurred + "' --gaussian 0.001 --seed 3 -o '" + noisy + "'").exit_code == 0);
+  auto r = post::test::run_sweep("deconvolve '" + noisy + "' --psf '" + f.psf +
                            "' --prior powerlaw --noise-sigma 0.001 --boundary periodic -o '" + out + "'");
   REQUIRE(r.exit_code == 0);
   Image d = read_image(out);
@@ -57,14 +58,14 @@ TEST_CASE("convolve, noise, deconvolve and metrics run end to end and keep the h
   CHECK(d.metadata["sweep:camera.A"] == 100);
   CHECK(d.metadata["sweep:deconvolve.method"] == "wiener");
   CHECK(d.metadata["sweep:deconvolve.noise_sigma"].get<double>() == Approx(0.001));
-  auto before = nlohmann::json::parse(test::run_sweep("metrics '" + noisy + "' '" + f.image + "'").out);
-  auto after = nlohmann::json::parse(test::run_sweep("metrics '" + out + "' '" + f.image + "' --register --crop 2").out);
+  auto before = nlohmann::json::parse(post::test::run_sweep("metrics '" + noisy + "' '" + f.image + "'").out);
+  auto after = nlohmann::json::parse(post::test::run_sweep("metrics '" + out + "' '" + f.image + "' --register --crop 2").out);
   CHECK(after["psnr"].get<double>() > before["psnr"].get<double>());
   CHECK(after["shift"].size() == 2);
   CHECK(std::abs(after["shift"][0].get<double>()) < 0.05);  // a periodic Wiener result is not shifted
 
   std::string rl = f.dir.file("rl.exr");
-  REQUIRE(test::run_sweep("deconvolve '" + blurred + "' --psf '" + f.psf + "' --method rl --iterations 20 --boundary taper -o '" + rl + "'").exit_code == 0);
+  REQUIRE(post::test::run_sweep("deconvolve '" + blurred + "' --psf '" + f.psf + "' --method rl --iterations 20 --boundary taper -o '" + rl + "'").exit_code == 0);
   Image r2 = read_image(rl);
   CHECK(r2.metadata["sweep:deconvolve.method"] == "rl");
   CHECK(r2.metadata["sweep:deconvolve.iterations"] == 20);
@@ -103,10 +104,15 @@ TEST_CASE("bad input: one-line error naming the file or flag, exit code 2, no ou
       {"deconvolve '" + nan_pfm + "' --psf '" + f.psf + "' --noise-sigma 0.01 -o '" + out + "'", "pixel (4, 12) of channel Y is NaN"},
       {"convolve '" + nan_pfm + "' --psf '" + f.psf + "' -o '" + out + "'", "is NaN"},
       {"convolve '" + liar + "' --psf '" + f.psf + "' -o '" + out + "'", "needs 4.47 GiB decoded, over the 2 GiB limit"},
+      // One rule for output names (render, psf, convolve, deconvolve, noise): EXR data in a .exr.
+      {"convolve '" + f.image + "' --psf '" + f.psf + "' -o '" + f.dir.file("x.png") + "'", "x.png: the file name must end in .exr"},
+      {"noise '" + f.image + "' --gaussian 0.1 --seed 1 -o '" + f.dir.file("x.tif") + "'", "--output"},
+      {"psf --bokeh bowl --A 10 --w 1 --T 1 --s 0 --size 11 -o '" + f.dir.file("x") + "'", "must end in .exr"},
   };
   for (const auto& c : cases) {
-    auto r = test::run_sweep(c.args);
+    auto r = sweep::test::run_sweep_bounded(c.args);
     INFO(c.args << "\nstderr: " << r.err);
+    CHECK_FALSE(r.timed_out);  // a bad input fails fast, under kHostileMiB of address space
     CHECK(r.exit_code == 2);
     CHECK(count_lines(r.err) == 1);
     CHECK(r.err.find(c.must_name) != std::string::npos);

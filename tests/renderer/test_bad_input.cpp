@@ -51,6 +51,16 @@ TEST_CASE("the good scene of the bad-input table renders", "[badinput][cli]") {
   CHECK(r.exit_code == 0);
   CHECK(std::filesystem::exists(dir + "/out.exr"));
   CHECK(std::filesystem::exists(dir + "/out.png"));
+  // An OBJ's mtllib is never opened (the scene gives materials): /dev/zero there cannot hang it.
+  std::ofstream(dir + "/m.obj") << "mtllib /dev/zero\nv -1 -1 -3\nv 1 -1 -3\nv 0 1 -3\nf 1 2 3\n";
+  std::ofstream(dir + "/obj.json") << replace(kGood, "{\"type\": \"sphere\", \"center\": [0, 0, -2], \"radius\": 0.5}", "{\"type\": \"obj\", \"file\": \"m.obj\"}");
+  r = run_sweep_bounded("render " + dir + "/obj.json -o " + dir + "/obj.exr --quiet");
+  CHECK_FALSE(r.timed_out);
+  CHECK(r.exit_code == 0);
+  // Extensions compare without case, in every command (the rule of renderer/image_io.h).
+  r = run_sweep("render " + dir + "/s.json -o " + dir + "/OUT.EXR --preview " + dir + "/OUT.PNG --quiet");
+  CHECK(r.exit_code == 0);
+  CHECK(std::filesystem::exists(dir + "/OUT.EXR"));
 }
 
 TEST_CASE("malformed scenes and flags: one-line error, exit code 2, no output", "[badinput][cli]") {
@@ -58,6 +68,15 @@ TEST_CASE("malformed scenes and flags: one-line error, exit code 2, no output", 
   const std::vector<Case> cases = {
       {"invalid JSON", replace(g, "\"film\"", "film"), "", "invalid JSON"},
       {"unknown top-level key", replace(g, "\"film\"", "\"flim\": {}, \"film\""), "", "flim: unknown key"},
+      {"newline inside a key: the message shows it escaped", replace(g, "\"film\"", "\"fi\\nlm\": {}, \"film\""), "", "fi\\nlm: unknown key"},
+      {"number beyond a double in the scene", replace(g, "\"fov\": 40", "\"fov\": 1e400"), "", "invalid JSON: number overflow parsing '1e400'"},
+      {"number beyond a double through --set", "", "--set camera.fov=1e400", "--set camera.fov=1e400: number out of range"},
+      {"zero-area emitter", replace(g, "\"edge2\": [0, 0, 2]", "\"edge2\": [0, 0, 0]"), "", "objects[1].shape.edge2: edges are parallel or zero"},
+      {"emitter whose area underflows", replace(g, "\"edge2\": [0, 0, 2]", "\"edge2\": [1e-30, 0, 1e-30]"), "", "objects[1].shape.edge2"},
+      // /proc's files are "regular" with size 0, and /proc/kmsg blocks a reader forever.
+      {"texture that is /proc/kmsg", replace(g, "\"reflectance\": [0.5, 0.5, 0.5]", "\"reflectance\": {\"texture\": \"image\", \"file\": \"/proc/kmsg\"}"), "", "materials.grey.reflectance.file: empty file (size 0): /proc/kmsg"},
+      {"texture that is /dev/zero", replace(g, "\"reflectance\": [0.5, 0.5, 0.5]", "\"reflectance\": {\"texture\": \"image\", \"file\": \"/dev/zero\"}"), "", "materials.grey.reflectance.file: not a regular file"},
+      {"environment map that is a folder", replace(g, "\"objects\"", "\"lights\": [{\"type\": \"environment_map\", \"file\": \"/tmp\"}], \"objects\""), "", "lights[0].file: is a directory"},
       {"misspelt camera key", replace(g, "\"fov\"", "\"fvo\""), "", "camera.fvo: unknown key"},
       {"wrong type", replace(g, "\"fov\": 40", "\"fov\": \"wide\""), "", "camera.fov: expected a number"},
       {"negative radius", replace(g, "\"radius\": 0.5", "\"radius\": -0.5"), "", "objects[0].shape.radius"},
@@ -109,8 +128,9 @@ TEST_CASE("malformed scenes and flags: one-line error, exit code 2, no output", 
     std::string dir = temp_dir("bad");
     std::string scene = dir + "/scene.json";
     if (c.scene != "MISSING") std::ofstream(scene) << (c.scene.empty() ? g : c.scene);
-    auto r = run_sweep("render " + scene + " -o " + dir + "/out.exr --quiet " + c.args);
+    auto r = run_sweep_bounded("render " + scene + " -o " + dir + "/out.exr --quiet " + c.args);
     INFO(c.what << ": exit " << r.exit_code << ", stderr: " << r.err);
+    CHECK_FALSE(r.timed_out);  // a bad input fails fast, under kHostileMiB of address space
     CHECK(r.exit_code == 2);
     CHECK(r.err.find(c.expect) != std::string::npos);
     // One line: the message and its newline.
@@ -152,8 +172,9 @@ TEST_CASE("broken files a scene refers to: one-line error naming the scene and t
     std::string dir = temp_dir("badfile");
     std::ofstream(dir + "/" + c.file) << c.content;
     std::ofstream(dir + "/scene.json") << replace(kGood, c.scene_from, c.scene_to);
-    auto r = run_sweep("render " + dir + "/scene.json -o " + dir + "/out.exr --quiet");
+    auto r = run_sweep_bounded("render " + dir + "/scene.json -o " + dir + "/out.exr --quiet");
     INFO(c.what << ": exit " << r.exit_code << ", stderr: " << r.err);
+    CHECK_FALSE(r.timed_out);  // a bad input fails fast, under kHostileMiB of address space
     CHECK(r.exit_code == 2);
     CHECK(r.err.find("scene.json") != std::string::npos);
     CHECK(r.err.find(c.expect) != std::string::npos);
@@ -170,8 +191,9 @@ TEST_CASE("special files as the scene and signals mid-render: one line, exit 2 (
   REQUIRE(mkfifo(fifo.c_str(), 0600) == 0);
   // /dev/zero grows without end and a FIFO with no writer blocks: both are refused at once.
   for (const std::string& f : {std::string("/dev/zero"), fifo, std::string("/proc/self")}) {
-    auto r = run_sweep("render " + f + " -o " + dir + "/out.exr --quiet");
+    auto r = run_sweep_bounded("render " + f + " -o " + dir + "/out.exr --quiet");
     INFO(f << ": " << r.err);
+    CHECK_FALSE(r.timed_out);  // a bad input fails fast, under kHostileMiB of address space
     CHECK(r.exit_code == 2);
     CHECK(r.err.find("not a regular file") != std::string::npos);
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
@@ -197,4 +219,39 @@ TEST_CASE("special files as the scene and signals mid-render: one line, exit 2 (
     auto entries = std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator());
     CHECK(entries == 0);
   }
+}
+
+TEST_CASE("too little memory for the process: exit 0, or one line 'not enough memory' and exit 2, nothing written", "[badinput][cli]") {
+  // Address-space limits from where the process cannot start its libraries to where it renders:
+  // every run either succeeds or says so in one line (Embree's device, TBB's arenas and the OIIO
+  // module each fail to map at some limit; each once ended in "internal error", exit 1). Where the
+  // limits fall depends on the machine's thread count, so the ladder is fine-grained and the test
+  // only requires that some rung fails cleanly and some rung succeeds.
+  if (kAddressSanitizer) {
+    WARN("skipped: AddressSanitizer needs terabytes of address space");
+    return;
+  }
+  std::string dir = temp_dir("lowmem");
+  std::ofstream(dir + "/scene.json") << kGood;
+  int failed = 0, succeeded = 0;
+  for (int mib = 320; mib <= 1280; mib += 64) {
+    auto r = run_sweep("render " + dir + "/scene.json -o " + dir + "/out.exr --quiet --threads 2", "prlimit --as=" + std::to_string(size_t(mib) << 20) + " -- ");
+    INFO(mib << " MiB: exit " << r.exit_code << ", stderr: " << r.err);
+    if (r.err.find("error while loading shared libraries") != std::string::npos) continue;  // ld.so, before main()
+    if (r.exit_code == 0) {
+      ++succeeded;
+      std::filesystem::remove(dir + "/out.exr");
+      std::filesystem::remove(dir + "/out.png");
+      continue;
+    }
+    ++failed;
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("not enough memory") != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    int files = 0;
+    for (auto& e : std::filesystem::directory_iterator(dir)) files += e.path().filename() != "scene.json";
+    CHECK(files == 0);
+  }
+  CHECK(failed > 0);
+  CHECK(succeeded > 0);
 }

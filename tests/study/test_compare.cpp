@@ -50,7 +50,7 @@ const json& row_of(const json& summary, const std::string& cam) { return summary
 
 }  // namespace
 
-TEST_CASE("compare: the focus sweep restores a moving object at its in-focus time, and --register finds that shift", "[compare]") {
+TEST_CASE("compare: the focus sweep restores a moving object at its in-focus time, and --register finds that shift", "[compare][slow_sanitized]") {
   const std::string dir = test::temp_dir("compare_small");
   study::CompareOptions o;
   o.cameras = {"normal", "disc", "bowl"};
@@ -111,7 +111,7 @@ TEST_CASE("compare: the focus sweep restores a moving object at its in-focus tim
   CHECK(lines == 3 * 3);  // three cameras x (frame, floor, yellow_fish)
 }
 
-TEST_CASE("compare: a rendered point source matches the analytic PSF the deconvolution uses", "[compare]") {
+TEST_CASE("compare: a rendered point source matches the analytic PSF the deconvolution uses", "[compare][slow_sanitized]") {
   // 12 px source, 2048 spp on a 77² film: the MC level of L1 is ~0.027 and of the centroid
   // ~0.01 px, and the measured L1 sits at that level (0.026-0.030). A bug of the kind the check is
   // for is far larger: the disc's PSF taken for the bowl's differs by L1 = 0.17 (computed below),
@@ -187,8 +187,9 @@ TEST_CASE("compare: bad input exits 2 with one line and leaves no output folder"
       {fish + " --set camera.bokeh.type=bowl --set camera.focus_far=0.4", "camera"},
   };
   for (const Case& c : cases) {
-    auto r = test::run_sweep("compare " + c.args + " -o " + out + " --quiet");
+    auto r = test::run_sweep_bounded("compare " + c.args + " -o " + out + " --quiet");
     INFO(c.args << " -> " << r.err);
+    CHECK_FALSE(r.timed_out);  // a bad input fails fast, under kHostileMiB of address space
     CHECK(r.exit_code == 2);
     CHECK(r.err.find(c.expect) != std::string::npos);
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);

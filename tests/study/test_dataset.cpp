@@ -72,7 +72,7 @@ bool no_temporaries(const std::string& ds) {
 
 }  // namespace
 
-TEST_CASE("dataset: items are the same bytes for 1 shard, 4 shards, 4 shards on 2 workers and after kill -9", "[dataset]") {
+TEST_CASE("dataset: items are the same bytes for 1 shard, 4 shards, 4 shards on 2 workers and after kill -9", "[dataset][slow_sanitized]") {
   const std::string dir = test::temp_dir("dataset_same");
   const std::string spec = write_spec(dir);
   REQUIRE(run("dataset plan " + spec + " -o " + dir + "/one") == 0);
@@ -126,7 +126,7 @@ TEST_CASE("dataset: items are the same bytes for 1 shard, 4 shards, 4 shards on 
   }
 }
 
-TEST_CASE("dataset: a lost manifest line is adopted, duplicate workers never corrupt, verify catches a changed byte", "[dataset]") {
+TEST_CASE("dataset: a lost manifest line is adopted, duplicate workers never corrupt, verify catches a changed byte", "[dataset][slow_sanitized]") {
   const std::string dir = test::temp_dir("dataset_faults");
   const std::string spec = write_spec(dir, 4);
   const std::string ds = dir + "/ds";
@@ -189,7 +189,7 @@ TEST_CASE("dataset: a lost manifest line is adopted, duplicate workers never cor
   CHECK(s2.out.find("3 of 4 items done") != std::string::npos);  // now corrupt by size
 }
 
-TEST_CASE("dataset: labels, PSFs and exact ids of an item", "[dataset]") {
+TEST_CASE("dataset: labels, PSFs and exact ids of an item", "[dataset][slow_sanitized]") {
   const std::string dir = test::temp_dir("dataset_item");
   const std::string spec = write_spec(dir, 1);
   const std::string ds = dir + "/ds";
@@ -245,13 +245,14 @@ TEST_CASE("dataset: a bad spec fails at plan with one line and writes nothing", 
       {"--set 'objects.yellow_fish.speed={\"uniform\":[0,80]}'", "outside M/2"},
       {"--set 'objects.shark={\"s\":0}'", "no object named \"shark\""},
       {"--set items=0", "items"},
-      {"--set 'bokeh={\"choice\":[\"disc\",\"fisheye\"]}' --set root_seed=1", ""},
+      // Item 0 draws "disc" with this seed; the validation's items at every choice reach the second.
+      {"--set 'bokeh={\"choice\":[\"disc\",\"fisheye\"]}' --set root_seed=1", "fisheye"},
   };
   for (const Case& c : cases) {
     const std::string out = dir + "/out";
-    auto r = test::run_sweep("dataset plan " + spec + " -o " + out + " " + c.set);
+    auto r = test::run_sweep_bounded("dataset plan " + spec + " -o " + out + " " + c.set);
     INFO(c.set << " -> " << r.err);
-    if (c.expect.empty()) continue;  // an unknown bokeh may be drawn by a later item only: see below
+    CHECK_FALSE(r.timed_out);  // a bad input fails fast, under kHostileMiB of address space
     CHECK(r.exit_code == 2);
     CHECK(r.err.find(c.expect) != std::string::npos);
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);

@@ -148,8 +148,9 @@ TEST_CASE("bad film keys: one-line error naming the file and JSON path, exit cod
       "camera": {"type": "pinhole"},
       "objects": [{"name": "lamp", "shape": {"type": "sphere", "center": [0, 0, -3], "radius": 1}, "emission": {"radiance": 1}}]
     })";
-    auto r = run_sweep("render " + dir + "/scene.json -o " + dir + "/out.exr --quiet " + c.set);
+    auto r = run_sweep_bounded("render " + dir + "/scene.json -o " + dir + "/out.exr --quiet " + c.set);
     INFO(c.what << ": exit " << r.exit_code << ", stderr: " << r.err);
+    CHECK_FALSE(r.timed_out);  // a bad input fails fast, under kHostileMiB of address space
     CHECK(r.exit_code == 2);
     CHECK(r.err.find(c.expect) != std::string::npos);
     CHECK(r.err.find("scene.json") != std::string::npos);

@@ -68,8 +68,9 @@ TEST_CASE("malformed pbrt scenes: one line with file:line:col, exit 2, no output
     std::string text = kGood.substr(0, kGood.rfind("Shape")) + c.scene + "\n";
     std::ofstream(dir + "/s.pbrt") << text;
     for (const std::string& cmd : {"import " + dir + "/s.pbrt -o " + dir + "/s.json", "render " + dir + "/s.pbrt -o " + dir + "/out.exr --quiet"}) {
-      auto r = run_sweep(cmd);
+      auto r = run_sweep_bounded(cmd);
       INFO(c.what << " (" << cmd.substr(0, 6) << "): exit " << r.exit_code << ", stderr: " << r.err);
+      CHECK_FALSE(r.timed_out);  // a bad input fails fast, under kHostileMiB of address space
       CHECK(r.exit_code == 2);
       CHECK(r.err.find(c.expect) != std::string::npos);
       CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
@@ -92,4 +93,24 @@ TEST_CASE("malformed pbrt scenes: one line with file:line:col, exit 2, no output
   CHECK(r.err.find("approximated") != std::string::npos);
   CHECK(r.err.find("refused by --strict") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir + "/s.json"));
+}
+
+TEST_CASE("a translation the loader refuses names the pbrt file first, for import and render alike", "[badinput][cli][pbrt]") {
+  // The translator keeps an image map's file name; the loader is the one that finds it missing.
+  std::string dir = temp_dir("pbrt_loader_error");
+  std::string text = kGood.substr(0, kGood.rfind("AreaLightSource")) +
+                     "Texture \"t\" \"spectrum\" \"imagemap\" \"string filename\" \"nowhere.png\"\n"
+                     "Material \"diffuse\" \"texture reflectance\" \"t\"\nShape \"sphere\" \"float radius\" 0.5\n";
+  std::ofstream(dir + "/s.pbrt") << text;
+  for (const std::string& cmd : {"import " + dir + "/s.pbrt -o " + dir + "/s.json", "render " + dir + "/s.pbrt -o " + dir + "/out.exr --quiet"}) {
+    auto r = run_sweep_bounded(cmd);
+    INFO(cmd << ": exit " << r.exit_code << ", stderr: " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.rfind("sweep: error: " + dir + "/s.pbrt: ", 0) == 0);  // leads with the user's file
+    CHECK(r.err.find("nowhere.png") != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  }
+  int files = 0;
+  for (auto& e : std::filesystem::directory_iterator(dir)) files += e.path().filename() != "s.pbrt";
+  CHECK(files == 0);
 }
