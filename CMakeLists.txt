@@ -33,8 +33,14 @@ if(SWEEP_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "SWEEP_FUZZ needs clang (scripts/fuzz configures clang++-14)")
   endif()
-  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  # The ASan runtime as a shared library (-shared-libasan), found through the RUNPATH: the same
+  # runtime can then be preloaded into /usr/bin/python3, which the Python module and the figure
+  # scripts' tests need (scripts/sanitize sets LD_PRELOAD).
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libclang_rt.asan-x86_64.so
+                  OUTPUT_VARIABLE SWEEP_ASAN_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+  get_filename_component(_asan_dir ${SWEEP_ASAN_RUNTIME} DIRECTORY)
+  add_link_options(-fsanitize=address,undefined -shared-libasan -Wl,-rpath,${_asan_dir})
 endif()
 
 find_package(embree 3 REQUIRED)
@@ -151,6 +157,10 @@ install(FILES ${CMAKE_BINARY_DIR}/SweepConfig.cmake ${CMAKE_BINARY_DIR}/SweepCon
 
 # --- Tests: one Catch2 binary; every TEST_CASE becomes a ctest test. Tests tagged [heavy] get the
 # ctest label "heavy" and are left out of the default run (README: ctest -L heavy runs them).
+# Tests tagged [slow_sanitized] are in the default run but get the label "slow_sanitized": each
+# takes one to fifteen minutes under AddressSanitizer (Monte Carlo sample counts and repeated
+# renders, over code paths that other tests reach too), so CI's sanitizer stage leaves them out
+# (scripts/sanitize; scripts/sanitize --all runs them as well).
 enable_testing()
 file(GLOB_RECURSE SWEEP_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
 list(FILTER SWEEP_TEST_SOURCES EXCLUDE REGEX "/tests/fuzz/")  # libFuzzer targets, below
@@ -169,7 +179,9 @@ target_compile_definitions(sweep_tests PRIVATE SWEEP_BINARY="$<TARGET_FILE:sweep
 set_target_properties(sweep_tests PROPERTIES BUILD_RPATH "\$ORIGIN")
 add_dependencies(sweep_tests sweep)
 include(Catch)
-catch_discover_tests(sweep_tests TEST_SPEC "~[heavy]" WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+catch_discover_tests(sweep_tests TEST_SPEC "~[heavy]~[slow_sanitized]" WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+catch_discover_tests(sweep_tests TEST_SPEC "[slow_sanitized]~[heavy]" PROPERTIES LABELS slow_sanitized
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 catch_discover_tests(sweep_tests TEST_SPEC "[heavy]" TEST_PREFIX "heavy: " PROPERTIES LABELS heavy
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 

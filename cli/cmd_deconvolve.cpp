@@ -56,7 +56,10 @@ CommandRegistration reg("deconvolve", "Deconvolve an image with a PSF (Wiener or
       if (d.wiener.prior == PriorKind::PowerLaw && !d.wiener.noise_sigma)
         throw InputError("--prior powerlaw needs --noise-sigma S");
     }
-    if (o->iterations < 1) throw InputError("--iterations: expected a count >= 1, got " + std::to_string(o->iterations));
+    // Richardson-Lucy converges in tens to hundreds of iterations; each costs two FFTs of the
+    // image, so 10^4 is already minutes at 1024² and 10^8 would never end.
+    if (o->iterations < 1 || o->iterations > 10000)
+      throw InputError("--iterations: expected a count in [1, 10000], got " + std::to_string(o->iterations));
     if (o->threads < 0) throw InputError("--threads: expected a count >= 0, got " + std::to_string(o->threads));
     d.rl_iterations = o->iterations;
     require_output_file(o->output, "--output", {".exr"});

@@ -202,6 +202,10 @@ Affine parse_transform(const json& list, Params& owner, const std::string& key) 
       fail(i, "unknown transform \"" + it.key() + "\": expected translate, scale, rotate or matrix");
     }
     xf = s * xf;  // later steps apply after earlier ones
+    // Each step's numbers fit a float, but their product need not (ten translates of 1e38): an
+    // infinite entry would place the object nowhere and the render would silently lose it.
+    for (float e : xf.m)
+      if (!std::isfinite(e)) fail(i, "the transform composed up to this step overflows a float");
   }
   return xf;
 }
@@ -249,6 +253,11 @@ Motion parse_motion(Params& o, float T) {
     m.fail("expected \"velocity\" or \"keyframes\"");
   }
   m.check_unused();
+  // A velocity or keyframe that fits a float can still carry the object beyond one over the
+  // exposure (the transform times the motion).
+  for (const Affine& step : out.steps())
+    for (float e : step.m)
+      if (!std::isfinite(e)) m.fail(m.has("velocity") ? "velocity" : "keyframes", "the motion carries the object beyond float range");
   return out;
 }
 

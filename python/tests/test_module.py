@@ -208,7 +208,9 @@ def test_keyboard_interrupt_cancels_render(tmp_path):
         timer.cancel()
     latency = time.monotonic() - fired[0]
     print(f"KeyboardInterrupt latency {latency * 1000:.0f} ms")
-    assert latency < 1.0
+    # A render stops within a tile's work; under scripts/sanitize (SWEEP_SANITIZERS) a tile costs
+    # about ten times as much.
+    assert latency < (5.0 if os.environ.get("SWEEP_SANITIZERS") else 1.0)
     assert not out.exists() and not list(tmp_path.iterdir())
 
 

@@ -7,12 +7,55 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <mutex>
+
 #include "renderer/image_io.h"
+
+namespace {
+
+// libpng, which OIIO wraps, prints its own error to stderr before OIIO reports it (two extra
+// lines before Sweep's one-line message, and the same text is in OIIO's message anyway). While a
+// file is opened or decoded, stderr points at /dev/null; the mutex keeps concurrent readers (the
+// Python module's threads) from restoring each other's descriptor.
+class QuietStderr {
+ public:
+  QuietStderr() : lock_(mutex()) {
+    std::fflush(stderr);
+    int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (null < 0) return;
+    saved_ = ::dup(2);
+    if (saved_ >= 0) ::dup2(null, 2);
+    ::close(null);
+  }
+  ~QuietStderr() {
+    if (saved_ < 0) return;
+    std::fflush(stderr);
+    ::dup2(saved_, 2);
+    ::close(saved_);
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  int saved_ = -1;
+};
+
+}  // namespace
 
 extern "C" {
 
 // Reads any format OIIO knows into `out` as float; on failure returns false with a message.
 bool sweep_oiio_read(const char* path, sweep::Image* out, std::string* err) {
+  QuietStderr quiet;
   auto in = OIIO::ImageInput::open(path);
   if (!in) {
     *err = OIIO::geterror();
@@ -31,6 +74,7 @@ bool sweep_oiio_read(const char* path, sweep::Image* out, std::string* err) {
 // The size a file's header claims, without decoding it (so a caller can refuse an image too large
 // to allocate before the decoder allocates it).
 bool sweep_oiio_probe(const char* path, int* width, int* height, int* channels, std::string* err) {
+  QuietStderr quiet;
   auto in = OIIO::ImageInput::open(path);
   if (!in) {
     *err = OIIO::geterror();

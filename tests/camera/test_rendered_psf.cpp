@@ -148,7 +148,7 @@ constexpr double kA = 24, kS = 1, kR = 2.2e-4;
 
 }  // namespace
 
-TEST_CASE("rendered focus-sweep PSFs match the analytic PSF at the range corner s = S/2, m = M/2 vertical", "[focus_sweep][psf_render]") {
+TEST_CASE("rendered focus-sweep PSFs match the analytic PSF at the range corner s = S/2, m = M/2 vertical", "[focus_sweep][psf_render][slow_sanitized]") {
   for (std::string bokeh : {"disc", "bowl"}) {
     const double M = bokeh == "bowl" ? kA : kA / std::sqrt(3.0);
     check_case({bokeh, kA, kS / 2, {0, float(M / 2)}, kR}, 4096);
@@ -182,7 +182,7 @@ double profile_mismatch(const std::vector<double>& v, int half) {
 }
 }  // namespace
 
-TEST_CASE("Fig. 5: a vertically moving point's PSF has matching horizontal and vertical profiles with the bowl, not the disc", "[focus_sweep][psf_render]") {
+TEST_CASE("Fig. 5: a vertically moving point's PSF has matching horizontal and vertical profiles with the bowl, not the disc", "[focus_sweep][psf_render][slow_sanitized]") {
   // Both bokehs at the same speed, the edge of the disc's range (m = A·w/(2√3), vertical), s = 0,
   // as in the paper's Fig. 4/5. Profiles are compared within A/4 of the centre, the 1/|x| core the
   // bowl makes motion-invariant. (At the bowl's own range edge |m| = A·w/2 and T = 1 both bokehs'
@@ -214,7 +214,7 @@ TEST_CASE("Fig. 5: a vertically moving point's PSF has matching horizontal and v
   CHECK(rendered[1] == Approx(exact[1]).margin(0.05));
 }
 
-TEST_CASE("an L-shaped image bokeh renders with the analytic PSF's orientation, not its point reflection", "[focus_sweep][psf_render]") {
+TEST_CASE("an L-shaped image bokeh renders with the analytic PSF's orientation, not its point reflection", "[focus_sweep][psf_render][slow_sanitized]") {
   // Radial bokehs cannot show a flipped lens or a mirrored mask. An L-shaped mask at s = S/2 (the
   // focus never reaches the point, so every instant contributes the bokeh in one orientation) gives
   // an asymmetric PSF: the render must match it, and be farther than the tolerance from its

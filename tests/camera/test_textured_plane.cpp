@@ -116,7 +116,7 @@ void check(const Comparison& c, size_t values) {
 
 }  // namespace
 
-TEST_CASE("focus-sweep render of the textured plane is the sharp image convolved with the analytic PSF", "[camera][render][convergence]") {
+TEST_CASE("focus-sweep render of the textured plane is the sharp image convolved with the analytic PSF", "[camera][render][convergence][slow_sanitized]") {
   SECTION("unlit plane") {
     const int n = 48;
     check(compare(n, 1024, "unlit_camera", 16), size_t(n) * n * 3);

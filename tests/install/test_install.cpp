@@ -78,9 +78,10 @@ TEST_CASE("install: the installed sweep renders a gold, PNG-textured scene with 
                         "share/sweep/scripts/plot_mtf.py", "share/sweep/examples/plugins/ring_bokeh/CMakeLists.txt"})
     CHECK(fs::exists(prefix + "/" + f));
   // Nothing compiled in leads back to the source or build tree (RUNPATHs are $ORIGIN-relative).
+  // The sanitizer build's line tables name the sources, as they must for its reports.
   for (const char* f : {"bin/sweep", "lib/libsweep.so", "lib/libsweep_oiio.so"}) {
     INFO(f);
-    CHECK_FALSE(contains_bytes(fs::canonical(prefix + "/" + f), SWEEP_SOURCE_DIR));
+    if (!test::kAddressSanitizer) CHECK_FALSE(contains_bytes(fs::canonical(prefix + "/" + f), SWEEP_SOURCE_DIR));
   }
 
   // A 4×4 checker PNG texture, written by the library itself.
@@ -207,7 +208,7 @@ TEST_CASE("install: the installed Python module imports from the prefix alone, r
     if (e.path().filename().string().rfind("sweep.", 0) == 0 && e.path().extension() == ".so") {
       found_module = true;
       INFO(e.path());
-      CHECK_FALSE(contains_bytes(e.path(), SWEEP_SOURCE_DIR));  // RUNPATH $ORIGIN-relative
+      if (!test::kAddressSanitizer) CHECK_FALSE(contains_bytes(e.path(), SWEEP_SOURCE_DIR));  // RUNPATH $ORIGIN-relative
     }
   REQUIRE(found_module);
   // The module finds libsweep.so, the OIIO module and share/sweep through the prefix only: a scene

@@ -98,6 +98,7 @@ TEST_CASE("bad input: one-line error naming the file or flag, exit code 2, no ou
       {"deconvolve '" + f.image + "' --psf '" + f.image + "' --noise-sigma 0.01 -o '" + out + "'", "image.exr"},  // 3-channel PSF
       {"convolve '" + f.image + "' --psf '" + f.psf + "' --boundary taper -o '" + out + "'", "--boundary"},
       {"noise '" + f.image + "' --gaussian nan --seed 1 -o '" + out + "'", "--gaussian"},
+      {"deconvolve '" + f.image + "' --psf '" + f.psf + "' --method rl --iterations 100000000 -o '" + out + "'", "--iterations: expected a count in [1, 10000]"},
       {"noise '" + f.image + "' --gaussian 0.1 --poisson -5 --seed 1 -o '" + out + "'", "--poisson"},
       {"metrics '" + f.image + "' '" + f.image + "' --crop -3", "--crop"},
       {"metrics '" + f.image + "' '" + f.dir.file("gone.exr") + "'", "gone.exr"},

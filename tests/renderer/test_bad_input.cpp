@@ -102,6 +102,8 @@ TEST_CASE("malformed scenes and flags: one-line error, exit code 2, no output", 
       {"radius that underflows a float", replace(g, "\"radius\": 0.5", "\"radius\": 1e-50"), "", "objects[0].shape.radius: value 1e-50 does not fit a float"},
       {"radius that overflows a float", replace(g, "\"radius\": 0.5", "\"radius\": 1e39"), "", "objects[0].shape.radius: value 1e+39 does not fit a float"},
       {"vector entry that overflows a float", replace(g, "\"center\": [0, 0, -2]", "\"center\": [0, 1e39, -2]"), "", "objects[0].shape.center[1]"},
+      {"transform steps that each fit a float but compose beyond one", replace(g, "\"material\": \"grey\"}", "\"material\": \"grey\", \"transform\": [{\"translate\": [3e38, 0, 0]}, {\"translate\": [3e38, 0, 0]}]}"), "", "objects[0].transform[1]: the transform composed up to this step overflows a float"},
+      {"a velocity that carries the object beyond float range", replace(g, "\"material\": \"grey\"}", "\"material\": \"grey\", \"transform\": [{\"translate\": [3e38, 0, 0]}], \"motion\": {\"velocity\": [3e38, 0, 0]}}"), "", "objects[0].motion.velocity: the motion carries"},
       {"transform that overflows a float", replace(g, "\"material\": \"grey\"}", "\"material\": \"grey\", \"transform\": [{\"translate\": [1e39, 0, 0]}]}"), "", "objects[0].transform[0]"},
       {"blackbody too cold to emit visible light", replace(g, "\"radiance\": [5, 5, 5]", "\"radiance\": {\"blackbody\": 10}"), "", "objects[1].emission.radiance.blackbody"},
       {"film too large to allocate", replace(g, "[8, 8]", "[20000, 20000]"), "", "film.resolution: at most 2^28 pixels"},
@@ -159,6 +161,9 @@ TEST_CASE("broken files a scene refers to: one-line error naming the scene and t
        "{\"type\": \"obj\", \"file\": \"m.obj\"}", "objects[0].shape.file: "},
       {"corrupt environment map", "sky.png", "this is not a PNG", "\"objects\"",
        "\"lights\": [{\"type\": \"environment_map\", \"file\": \"sky.png\"}], \"objects\"", "lights[0].file: "},
+      // With the whole signature libpng itself decodes, and prints its own error line to stderr.
+      {"corrupt PNG past its signature", "t.png", "\x89PNG\r\n\x1a\n garbage", "\"reflectance\": [0.5, 0.5, 0.5]",
+       "\"reflectance\": {\"texture\": \"image\", \"file\": \"t.png\"}", "materials.grey.reflectance.file: "},
       {"corrupt texture", "t.png", "\x89PNG garbage", "\"reflectance\": [0.5, 0.5, 0.5]",
        "\"reflectance\": {\"texture\": \"image\", \"file\": \"t.png\"}", "materials.grey.reflectance.file: "},
       // A 30-byte PPM whose header claims 20000 x 20000: refused from the header (4.47 GiB decoded

@@ -10,7 +10,7 @@
 using namespace sweep;
 using namespace sweep::test;
 
-TEST_CASE("convergence benchmark runs in quick mode and prints its lines", "[bench][convergence]") {
+TEST_CASE("convergence benchmark runs in quick mode and prints its lines", "[bench][convergence][slow_sanitized]") {
   CliResult r = run_sweep("bench convergence --quick --threads 2");
   REQUIRE(r.exit_code == 0);
   json j = json::parse(r.out)["convergence"];

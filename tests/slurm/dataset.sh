@@ -9,6 +9,10 @@ set -euo pipefail
 
 sweep=$1
 src=$2
+# scripts/sanitize preloads the ASan runtime for /usr/bin/python3's sake; Slurm's daemons, munge and
+# dd are not instrumented and must not run under it (ASan aborts dd's aligned_alloc). The sanitized
+# `sweep` finds its runtime through its RUNPATH.
+unset LD_PRELOAD
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 cluster=$here/cluster.sh
 timeout=${SWEEP_SLURM_JOB_TIMEOUT:-300}

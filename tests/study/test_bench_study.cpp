@@ -9,7 +9,7 @@
 using namespace sweep;
 using namespace sweep::test;
 
-TEST_CASE("compare benchmark runs in quick mode: CPU-s, MC noise falling with spp, spp to 1e-3", "[bench][compare]") {
+TEST_CASE("compare benchmark runs in quick mode: CPU-s, MC noise falling with spp, spp to 1e-3", "[bench][compare][slow_sanitized]") {
   CliResult r = run_sweep("bench compare --quick --threads 2");
   REQUIRE(r.exit_code == 0);
   json j = json::parse(r.out)["compare"];
@@ -24,7 +24,7 @@ TEST_CASE("compare benchmark runs in quick mode: CPU-s, MC noise falling with sp
   }
 }
 
-TEST_CASE("dataset benchmark runs in quick mode: items per CPU-hour, overhead, worker scaling", "[bench][dataset]") {
+TEST_CASE("dataset benchmark runs in quick mode: items per CPU-hour, overhead, worker scaling", "[bench][dataset][slow_sanitized]") {
   CliResult r = run_sweep("bench dataset --quick --threads 2");
   REQUIRE(r.exit_code == 0);
   json j = json::parse(r.out)["dataset"];

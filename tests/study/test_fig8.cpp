@@ -36,7 +36,7 @@ std::map<Key, std::vector<double>> read_csv(const std::string& path, const std::
 
 }  // namespace
 
-TEST_CASE("fig8 --quick: the ray-traced chart keeps the paper's worst-case ordering and matches the convolution experiment", "[compare]") {
+TEST_CASE("fig8 --quick: the ray-traced chart keeps the paper's worst-case ordering and matches the convolution experiment", "[compare][slow_sanitized]") {
   const std::string dir = sweep::test::temp_dir("fig8_quick");
   std::string cmd = std::string("cd '") + SWEEP_SOURCE_DIR + "' && SWEEP='" + SWEEP_BINARY + "' /usr/bin/python3 scripts/fig8 '" + dir +
                     "' --quick > '" + dir + "/log' 2>&1";
