@@ -1,8 +1,9 @@
-// `sweep import SCENE.pbrt -o SCENE.json [--report] [--strict]`: translates a pbrt-v4 scene into a
+// `sweep import SCENE.pbrt -o SCENE.json [--report] [--strict] [--pbrt-colors]`: translates a pbrt-v4 scene into a
 // Sweep JSON scene (renderer/pbrt/, docs/pbrt-import.md). The translation is checked by loading
 // it as `sweep render` would before anything is written, and the JSON is written atomically, so a
 // bad scene leaves no output. --report prints every directive and parameter met (translated,
-// approximated and how, ignored) on stdout; --strict refuses anything not translated exactly.
+// approximated and how, ignored) on stdout; --strict refuses anything not translated exactly;
+// --pbrt-colors gives RGB reflectances and emitters pbrt-v4's table spectra ("upsampling": "pbrt_table").
 #include <filesystem>
 #include <iostream>
 
@@ -16,7 +17,7 @@ namespace {
 
 struct Opts {
   std::string scene, output;
-  bool report = false, strict = false;
+  bool report = false, strict = false, pbrt_colors = false;
 };
 
 CommandRegistration reg("import", "Translate a pbrt-v4 scene (.pbrt) into a Sweep JSON scene", [](CLI::App& app) {
@@ -25,11 +26,13 @@ CommandRegistration reg("import", "Translate a pbrt-v4 scene (.pbrt) into a Swee
   app.add_option("-o,--output", o->output, "Sweep scene to write (.json)")->required();
   app.add_flag("--report", o->report, "Print what became of every directive and parameter");
   app.add_flag("--strict", o->strict, "Refuse anything approximated or ignored");
+  app.add_flag("--pbrt-colors", o->pbrt_colors,
+               "RGB reflectances and emitters get pbrt-v4's interpolated-table spectra instead of Sweep's exact fit");
   return [o]() {
     require_output_directory(o->output, "--output");
     if (std::filesystem::path(o->output).extension() != ".json") throw InputError(o->output + ": output must be a .json file");
     std::string folder = std::filesystem::path(o->output).parent_path().string();
-    pbrt::ImportResult r = pbrt::import_pbrt(o->scene, {folder.empty() ? "." : folder, o->strict, o->scene});
+    pbrt::ImportResult r = pbrt::import_pbrt(o->scene, {folder.empty() ? "." : folder, o->strict, o->scene, o->pbrt_colors});
     // The loader validates the translation (paths resolve against the output's folder).
     load_scene_json(r.scene, o->output, {});
     write_text_file(o->output, r.scene.dump(1) + "\n");

@@ -1,5 +1,5 @@
 // `sweep render SCENE.json|SCENE.pbrt -o OUT.exr [--spp N] [--seed S] [--threads K] [--set PATH=VALUE ...]
-//  [--quiet] [--preview PNG | --no-preview] [--preview-exposure EV]`
+//  [--quiet] [--preview PNG | --no-preview] [--preview-exposure EV] [--pbrt-colors]`
 // Renders a scene to EXR (written to a temporary name, renamed when complete) and, unless told not
 // to, an sRGB PNG preview beside it (OUT.png).
 #include <cstdio>
@@ -10,6 +10,7 @@
 #include "cli/progress.h"
 #include "renderer/api.h"
 #include "renderer/base/integrator.h"
+#include "renderer/pbrt/translate.h"
 #include "renderer/text_numbers.h"
 
 namespace sweep {
@@ -20,7 +21,7 @@ struct Opts {
   int spp = 0, threads = 0;
   long long seed = -1;
   std::vector<std::string> sets;
-  bool quiet = false, no_preview = false;
+  bool quiet = false, no_preview = false, pbrt_colors = false;
   std::string preview_exposure = "0";  // stops, or "auto"
 };
 
@@ -45,7 +46,8 @@ int run(const Opts& o) {
   check_output_path(o.output);
   check_preview(o);
   if (!o.no_preview) load_image_module();
-  auto scene = load_scene(o.scene, o.sets);
+  if (o.pbrt_colors && !pbrt::is_pbrt_path(o.scene)) throw InputError("--pbrt-colors: only for a .pbrt scene");
+  auto scene = load_scene(o.scene, o.sets, o.pbrt_colors);
   RenderOptions ro;
   ro.spp = o.spp;
   ro.threads = o.threads;
@@ -85,6 +87,7 @@ CommandRegistration reg("render", "Render a scene file to EXR (and a PNG preview
   app.add_flag("--quiet", o->quiet, "No progress or summary output");
   app.add_option("--preview", o->preview, "PNG preview path")->default_str("OUT.png");
   app.add_flag("--no-preview", o->no_preview, "Do not write a PNG preview");
+  app.add_flag("--pbrt-colors", o->pbrt_colors, "For a .pbrt scene: pbrt-v4's RGB upsampling (its interpolated table) instead of Sweep's exact fit");
   app.add_option("--preview-exposure", o->preview_exposure, "Preview exposure in stops, or auto (the 99th percentile of the lit pixels maps to 1)")->type_name("EV|auto");
   return [o]() { return run(*o); };
 });

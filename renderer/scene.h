@@ -59,7 +59,10 @@ struct Scene {
 void apply_override(json& scene, const std::string& assignment, const std::string& file = "");
 
 // Reads, overrides and loads a scene file. Errors name the file and the JSON path.
-std::unique_ptr<Scene> load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+// `pbrt_colors`: a .pbrt scene is imported with pbrt-v4's RGB upsampling (ImportOptions::pbrt_colors);
+// ignored for JSON scenes, whose colours say their own "upsampling".
+std::unique_ptr<Scene> load_scene(const std::string& path, const std::vector<std::string>& overrides = {},
+                                  bool pbrt_colors = false);
 std::unique_ptr<Scene> load_scene_json(json j, const std::string& file_for_messages);
 
 // An object's reference point (its bounding sphere's centre) in world space at the exposure centre,

@@ -173,11 +173,11 @@ void apply_override(json& scene, const std::string& assignment, const std::strin
   *node = v;
 }
 
-std::unique_ptr<Scene> load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+std::unique_ptr<Scene> load_scene(const std::string& path, const std::vector<std::string>& overrides, bool pbrt_colors) {
   // A pbrt-v4 scene is translated in memory: the JSON loader below stays the one validator, and
   // relative paths in the translation are relative to the pbrt file's folder, as `file` is.
   json j = pbrt::is_pbrt_path(path)
-               ? pbrt::import_pbrt(path, {std::filesystem::path(path).parent_path().string(), false, path}).scene
+               ? pbrt::import_pbrt(path, {std::filesystem::path(path).parent_path().string(), false, path, pbrt_colors}).scene
                : parse_json_input(read_text_input(path, "scene file"), path);
   for (auto& o : overrides) apply_override(j, o, path);
   return load_scene_json(std::move(j), path);

@@ -156,15 +156,17 @@ double spectrum_to_y(const Spectrum& s) {
 
 SpectrumPtr make_constant_spectrum(float c) { return std::make_shared<ConstantSpectrum>(c); }
 
-SpectrumPtr make_rgb_albedo(Vec3 rgb) { return std::make_shared<SigmoidSpectrum>(rgb_to_sigmoid(rgb), 1.f); }
+SpectrumPtr make_rgb_albedo(Vec3 rgb, RgbUpsampling mode) {
+  return std::make_shared<SigmoidSpectrum>(rgb_to_sigmoid(rgb, mode), 1.f);
+}
 
-SpectrumPtr make_rgb_unbounded(Vec3 rgb) {
+SpectrumPtr make_rgb_unbounded(Vec3 rgb, RgbUpsampling mode) {
   float m = std::max({rgb.x, rgb.y, rgb.z});
   if (m <= 0) return make_constant_spectrum(0);
   // Scale so the largest component maps to 1/2: the sigmoid then has room above and below
   // (pbrt-v4's RGBUnboundedSpectrum).
   float scale = 2 * m;
-  return std::make_shared<SigmoidSpectrum>(rgb_to_sigmoid(rgb / scale), scale);
+  return std::make_shared<SigmoidSpectrum>(rgb_to_sigmoid(rgb / scale, mode), scale);
 }
 
 SpectrumPtr make_d65(float scale) {
@@ -175,8 +177,8 @@ SpectrumPtr make_d65(float scale) {
   return std::make_shared<TabulatedSpectrum>(kCieD65, float(scale / y));
 }
 
-SpectrumPtr make_rgb_illuminant(Vec3 rgb) {
-  return std::make_shared<ProductSpectrum>(make_rgb_unbounded(rgb), make_d65(1.f));
+SpectrumPtr make_rgb_illuminant(Vec3 rgb, RgbUpsampling mode) {
+  return std::make_shared<ProductSpectrum>(make_rgb_unbounded(rgb, mode), make_d65(1.f));
 }
 
 SpectrumPtr make_blackbody(float kelvin, float scale) { return std::make_shared<BlackbodySpectrum>(kelvin, scale); }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "renderer/math.h"
+#include "renderer/rgb2spec_pbrt.h"
 
 namespace sweep {
 
@@ -131,13 +132,14 @@ class SpectrumAt : public Spectrum {
 using SpectrumPtr = std::shared_ptr<const Spectrum>;
 
 SpectrumPtr make_constant_spectrum(float c);
-// A reflectance (each component in [0,1]) from linear sRGB by the sigmoid-polynomial table.
-SpectrumPtr make_rgb_albedo(Vec3 rgb);
+// A reflectance (each component in [0,1]) from linear sRGB: a sigmoid-polynomial spectrum, by the
+// exact fit (default) or pbrt-v4's interpolated table (renderer/rgb2spec_pbrt.h).
+SpectrumPtr make_rgb_albedo(Vec3 rgb, RgbUpsampling mode = RgbUpsampling::Exact);
 // An unbounded non-negative quantity from linear sRGB (scale × a bounded sigmoid spectrum).
-SpectrumPtr make_rgb_unbounded(Vec3 rgb);
+SpectrumPtr make_rgb_unbounded(Vec3 rgb, RgbUpsampling mode = RgbUpsampling::Exact);
 // An emitter whose colour under the sRGB display is `rgb`: the unbounded spectrum times D65
 // normalised to Y = 1, so RGB (1,1,1) emits D65 white of luminance 1.
-SpectrumPtr make_rgb_illuminant(Vec3 rgb);
+SpectrumPtr make_rgb_illuminant(Vec3 rgb, RgbUpsampling mode = RgbUpsampling::Exact);
 // Planck's law at `kelvin`, normalised to luminance Y = 1, times `scale`.
 SpectrumPtr make_blackbody(float kelvin, float scale = 1);
 // CIE D65 normalised to luminance Y = 1, times `scale`.

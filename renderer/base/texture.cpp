@@ -33,12 +33,12 @@ SpectrumPtr parse_spectrum(Params& owner, const std::string& key, SpectrumKind k
     if (kind == SpectrumKind::Albedo && (c.x > 1 || c.y > 1 || c.z > 1))
       owner.fail(key, "a reflectance must lie in [0, 1]");
   };
-  auto from_rgb = [&](Vec3 c) {
+  auto from_rgb = [&](Vec3 c, RgbUpsampling mode = RgbUpsampling::Exact) {
     check_albedo(c);
     switch (kind) {
-      case SpectrumKind::Albedo: return make_rgb_albedo(c);
-      case SpectrumKind::Unbounded: return make_rgb_unbounded(c);
-      default: return make_rgb_illuminant(c);
+      case SpectrumKind::Albedo: return make_rgb_albedo(c, mode);
+      case SpectrumKind::Unbounded: return make_rgb_unbounded(c, mode);
+      default: return make_rgb_illuminant(c, mode);
     }
   };
   if (v.is_number()) {
@@ -53,7 +53,10 @@ SpectrumPtr parse_spectrum(Params& owner, const std::string& key, SpectrumKind k
   SpectrumPtr s;
   if (p.has("rgb")) {
     Vec3 c = rgb_from(p.get_json("rgb"), p, "rgb") * p.get_float("scale", 1.0, Range::non_negative());
-    s = from_rgb(c);
+    // "exact" (default): the film renders the spectrum as the RGB; "pbrt_table": pbrt-v4's
+    // interpolated 64³ table, for imported pbrt scenes (renderer/rgb2spec_pbrt.h).
+    std::string up = p.get_enum("upsampling", {"exact", "pbrt_table"}, "exact");
+    s = from_rgb(c, up == "pbrt_table" ? RgbUpsampling::PbrtTable : RgbUpsampling::Exact);
   } else if (p.has("blackbody")) {
     if (kind == SpectrumKind::Albedo) p.fail("blackbody", "a reflectance cannot be a blackbody");
     // Below ~100 K Planck's law is all but zero over 360-830 nm and its luminance normalisation

@@ -18,6 +18,9 @@ struct ImportOptions {
   std::string out_folder;
   bool strict = false;  // refuse anything approximated or ignored
   std::string file_for_messages;  // names an empty scene in its error (import_pbrt sets it)
+  // RGB reflectances and emitters get pbrt-v4's interpolated 64³ table ("upsampling":
+  // "pbrt_table") instead of Sweep's exact fit: pbrt's spectra (`--pbrt-colors`).
+  bool pbrt_colors = false;
 };
 
 struct ImportResult {

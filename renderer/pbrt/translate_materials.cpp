@@ -97,6 +97,7 @@ json spectrum_param(Args& a, const std::string& name, SpectrumUse use, const jso
         c = std::min(1.0, std::max(0.0, x));
       }
       if (clamped) a.note(name, Status::Approximated, "RGB reflectance clamped to [0, 1]");
+      if (o.pbrt_colors) return {{"rgb", rgb}, {"upsampling", "pbrt_table"}};
       return rgb;
     }
     if (use == SpectrumUse::Unbounded) {
@@ -106,6 +107,7 @@ json spectrum_param(Args& a, const std::string& name, SpectrumUse use, const jso
     // pbrt's RGBIlluminantSpectrum: the RGB's sigmoid spectrum times the colour space's illuminant
     // (D65 normalised to luminance 1, then divided by SpectrumToPhotometric of it): exactly Sweep's
     // emitter RGB, "times D65 of luminance 1".
+    if (o.pbrt_colors) return {{"rgb", rgb}, {"scale", scale}, {"upsampling", "pbrt_table"}};
     return {{"rgb", rgb}, {"scale", scale}};
   }
   if (p->type == "blackbody") {
@@ -341,6 +343,8 @@ void translate_texture(Args& a, TextureTable& tex, const ImportOptions& o) {
     }
     std::string filter = a.get_string("filter", "bilinear");
     if (filter != "bilinear") a.note("filter", Status::Approximated, "filter " + filter + " as bilinear");
+    if (o.pbrt_colors)
+      a.note("filename", Status::Approximated, "texels get Sweep's exact RGB fit: --pbrt-colors covers RGB constants only");
     if (us != 1 || vs != 1) {
       a.note("uscale", Status::Ignored, "Sweep image textures have no uv scale");
       a.note("vscale", Status::Ignored, "Sweep image textures have no uv scale");
