@@ -57,12 +57,14 @@ get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTO
 list(FILTER _oiio_inc EXCLUDE REGEX "opencv4$")
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc}")
 
-# --- Build-time spectral tables: CIE 1931 CMFs and D65 from colord-data, and the Jakob-Hanika
-# sigmoid-polynomial coefficient table fitted by our own optimiser (renderer/tools).
+# --- Build-time spectral tables: CIE 1931 CMFs and D65 from colord-data (5 nm; the CMFs taken to
+# 1 nm by Sprague interpolation, renderer/sprague.h), and the Jakob-Hanika sigmoid-polynomial
+# coefficient table fitted by our own optimiser (renderer/tools).
 set(SWEEP_CMF_FILE /usr/share/colord/cmf/CIE1931-2deg-XYZ.cmf CACHE FILEPATH "CIE 1931 2-degree CMF (CGATS)")
 set(SWEEP_D65_FILE /usr/share/colord/illuminant/CIE-D65.sp CACHE FILEPATH "CIE D65 (CGATS)")
 set(SWEEP_RGB2SPEC_RES 32 CACHE STRING "Resolution of the RGB-to-spectrum table per axis")
-add_executable(spectral_tables_gen renderer/tools/spectral_tables_gen.cpp renderer/tools/cgats.cpp renderer/rgb2spec_fit.cpp)
+add_executable(spectral_tables_gen renderer/tools/spectral_tables_gen.cpp renderer/tools/cgats.cpp renderer/rgb2spec_fit.cpp
+               renderer/sprague.cpp)
 target_include_directories(spectral_tables_gen PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(spectral_tables_gen PRIVATE TBB::tbb)
 set(SPECTRAL_TABLES_CPP ${CMAKE_BINARY_DIR}/generated/spectral_tables.cpp)

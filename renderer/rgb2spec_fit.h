@@ -11,7 +11,8 @@
 namespace sweep {
 
 struct ColorMatching {
-  // Samples at 360, 365, ..., 830 nm (95 values each).
+  // Samples at equal steps over 360..830 nm, the same number each (the build's: 471, 1 nm steps),
+  // integrated by the trapezoid rule.
   std::vector<double> x, y, z, illuminant;
 };
 

@@ -12,7 +12,7 @@
 namespace sweep {
 namespace {
 
-constexpr int kSamples = 95;                  // the 5 nm CIE tables, 360..830 nm
+constexpr int kSamples = 95;                  // the 5 nm CIE tables, 360..830 nm (pbrt's)
 constexpr int kNodes = (kSamples - 1) * 3 + 1;  // 283: three Simpson-3/8 panels per 5 nm
 constexpr double kLambda0 = 360, kLambda1 = 830;
 
@@ -41,10 +41,18 @@ double interp5(const float* data, double lambda) {
 const Objective& objective() {
   static const Objective o = [] {
     Objective o{};
+    // pbrt's 5 nm CMFs: the 1 nm table's every fifth node (Sprague interpolation keeps the nodes).
+    static_assert(kCieSamples == (kSamples - 1) * 5 + 1);
+    float cmf5[3][kSamples];
+    for (int i = 0; i < kSamples; ++i) {
+      cmf5[0][i] = kCieX[5 * i];
+      cmf5[1][i] = kCieY[5 * i];
+      cmf5[2][i] = kCieZ[5 * i];
+    }
     const double h = (kLambda1 - kLambda0) / (kNodes - 1);
     for (int i = 0; i < kNodes; ++i) {
       double lambda = kLambda0 + i * h;
-      double xyz[3] = {interp5(kCieX, lambda), interp5(kCieY, lambda), interp5(kCieZ, lambda)};
+      double xyz[3] = {interp5(cmf5[0], lambda), interp5(cmf5[1], lambda), interp5(cmf5[2], lambda)};
       // Sweep's D65 is tabulated as 1 at 560 nm; pbrt's is 100 there, divided by 10566.864...
       double illum = interp5(kCieD65, lambda) * 100.0 / 10566.864005283874576;
       double w = 3.0 / 8.0 * h;

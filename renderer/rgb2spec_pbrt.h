@@ -7,7 +7,8 @@
 // holds (to float rounding), and then interpolated as pbrt does.
 //
 // pbrt's fit (re-implemented from its description in rgb2spec_opt.cpp, not Sweep's fit_rgb):
-//  - the CIE 1931 CMFs and D65 at 5 nm (the same values as Sweep's tables), D65 divided by
+//  - the CIE 1931 CMFs and D65 at 5 nm (pbrt's rgb2spec_opt has the 5 nm table; Sweep's 1 nm CMF
+//    table holds the same values at every fifth node, which is what is used), D65 divided by
 //    10566.864005283874576, linearly interpolated onto 283 nodes 5/3 nm apart and integrated by
 //    the composite Simpson 3/8 rule;
 //  - the residual is CIELAB(target) − CIELAB(spectrum), both through pbrt's 6-digit sRGB matrices,

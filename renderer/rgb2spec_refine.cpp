@@ -181,8 +181,10 @@ SigmoidFit fit_sigmoid_exact(Vec3 rgb) {
   double J[3][3], F[3];
   double err = residual(c, J, F);
   // Until every channel is within ~1e-7 of its target (the float evaluation of S in the renderer
-  // cannot do better); Newton from the table's start takes two or three steps.
-  for (int it = 0; it < 40 && err > 1e-14; ++it) {
+  // cannot do better); Newton from the table's start takes two or three steps. A channel at 0
+  // (weighted by 1e7) can take many more: a step that overshoots it below 0 is then followed by
+  // short backtracked steps until the others catch up (0.524, 0, 0.0159 takes 45), hence the cap.
+  for (int it = 0; it < 100 && err > 1e-14; ++it) {
     double b[3] = {-F[0], -F[1], -F[2]}, d[3];
     if (!solve3(J, b, d)) break;
     // Backtracking: a full Newton step from a poor start can overshoot into the sigmoid's

@@ -4,7 +4,7 @@
 // where film_srgb is the linear sRGB the film records, in expectation, for the spectrum S(c)·D65:
 // the same CIE and D65 tables, linearly interpolated as the renderer evaluates them at continuous
 // wavelengths, the same D65 normalisation (make_d65) and the same XYZ → sRGB matrix. The table alone
-// is fitted in CIELAB on a 5 nm trapezoid rule and interpolated trilinearly; its round trip is off
+// is fitted in CIELAB on a 1 nm trapezoid rule and interpolated trilinearly; its round trip is off
 // by up to a few percent in a small channel, and by 0.6 % in blue for the light RGB (17, 12, 4).
 #pragma once
 #include <array>
@@ -16,7 +16,8 @@ namespace sweep {
 
 // The film's expected linear sRGB of the reflectance S(c) lit by make_d65(1), equivalently of the
 // emitter S(c)·make_d65(1): ∫ S(c; λ) D65(λ) (x̄, ȳ, z̄)(λ) dλ / ∫ȳ, times the sRGB matrix, by
-// Gauss-Legendre quadrature on 1 nm intervals (the tables' kinks every 5 nm fall on interval ends).
+// Gauss-Legendre quadrature on 1 nm intervals (the CMF tables' kinks every 1 nm and D65's every
+// 5 nm fall on interval ends).
 // `jacobian`, if given, receives d rgb_i / d c_j.
 std::array<double, 3> film_srgb_of_sigmoid(const std::array<double, 3>& c, double (*jacobian)[3] = nullptr);
 // The same integral with S evaluated as the renderer does (SigmoidPolynomial::operator(), float

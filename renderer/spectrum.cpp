@@ -12,12 +12,30 @@
 namespace sweep {
 namespace {
 
+// Linear interpolation of a table at 360..830 nm in 5 nm steps (D65).
 float table_lookup(const float* t, float lambda) {
   float f = (lambda - kLambdaMin) / 5.f;
   if (!(f >= 0) || f > 94) return 0;
   int i = std::min(int(f), 93);
   float a = f - i;
   return (1 - a) * t[i] + a * t[i + 1];
+}
+
+// The same for the 1 nm CMF tables (kCieSamples values).
+float cmf_lookup(const float* t, float lambda) {
+  float f = lambda - kLambdaMin;
+  if (!(f >= 0) || f > kCieSamples - 1) return 0;
+  int i = std::min(int(f), kCieSamples - 2);
+  float a = f - i;
+  return (1 - a) * t[i] + a * t[i + 1];
+}
+
+// ∫ g(λ) ȳ(λ) dλ by the trapezoid rule on the 1 nm nodes of the CMF table.
+template <class G>
+double integrate_y(G&& g) {
+  double s = 0;
+  for (int i = 0; i < kCieSamples; ++i) s += g(360.0 + i) * kCieY[i] * ((i == 0 || i == kCieSamples - 1) ? 0.5 : 1.0);
+  return s;
 }
 
 class ConstantSpectrum final : public SpectrumAt<ConstantSpectrum> {
@@ -86,8 +104,7 @@ class TabulatedSpectrum final : public SpectrumAt<TabulatedSpectrum> {
 class BlackbodySpectrum final : public SpectrumAt<BlackbodySpectrum> {
  public:
   BlackbodySpectrum(float kelvin, float scale) {
-    double y = 0;
-    for (int i = 0; i < 95; ++i) y += blackbody(360 + 5 * i, kelvin) * kCieY[i] * ((i == 0 || i == 94) ? 2.5 : 5.0);
+    double y = integrate_y([&](double nm) { return blackbody(nm, kelvin); });
     double norm = scale / (y / cie_y_integral());
     for (int i = 0; i < kN; ++i) table_[i] = float(norm * blackbody(360.0 + i, kelvin));
     double peak_nm = 2.8977721e6 / kelvin;  // Wien's displacement law
@@ -129,17 +146,14 @@ class PiecewiseLinearSpectrum final : public SpectrumAt<PiecewiseLinearSpectrum>
 }  // namespace
 
 double cie_y_integral() {
-  static const double v = [] {
-    double s = 0;
-    for (int i = 0; i < 95; ++i) s += kCieY[i] * ((i == 0 || i == 94) ? 2.5 : 5.0);
-    return s;
-  }();
+  // The trapezoid rule on the 1 nm nodes: exact for the piecewise-linear ȳ that cie_y evaluates.
+  static const double v = integrate_y([](double) { return 1.0; });
   return v;
 }
 
-float cie_x(float l) { return table_lookup(kCieX, l); }
-float cie_y(float l) { return table_lookup(kCieY, l); }
-float cie_z(float l) { return table_lookup(kCieZ, l); }
+float cie_x(float l) { return cmf_lookup(kCieX, l); }
+float cie_y(float l) { return cmf_lookup(kCieY, l); }
+float cie_z(float l) { return cmf_lookup(kCieZ, l); }
 float cie_d65(float l) { return table_lookup(kCieD65, l); }
 
 double blackbody(double lambda_nm, double T) {
@@ -149,9 +163,7 @@ double blackbody(double lambda_nm, double T) {
 }
 
 double spectrum_to_y(const Spectrum& s) {
-  double y = 0;
-  for (int i = 0; i < 95; ++i) y += double(s.value(360.f + 5 * i)) * kCieY[i] * ((i == 0 || i == 94) ? 2.5 : 5.0);
-  return y / cie_y_integral();
+  return integrate_y([&](double nm) { return double(s.value(float(nm))); }) / cie_y_integral();
 }
 
 SpectrumPtr make_constant_spectrum(float c) { return std::make_shared<ConstantSpectrum>(c); }

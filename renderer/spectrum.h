@@ -14,7 +14,7 @@ namespace sweep {
 
 constexpr float kLambdaMin = 360.f, kLambdaMax = 830.f;
 constexpr int kNumWavelengths = 4;
-// ∫ ȳ(λ) dλ over the embedded CIE table (5 nm steps), computed at start-up.
+// ∫ ȳ(λ) dλ over the embedded CIE table (1 nm steps), computed at start-up.
 double cie_y_integral();
 
 struct SampledSpectrum {
@@ -147,12 +147,13 @@ SpectrumPtr make_d65(float scale = 1);
 // Piecewise-linear spectrum through (nm, value) pairs, 0 outside.
 SpectrumPtr make_piecewise_linear(std::vector<float> nm, std::vector<float> values);
 
-// CIE 1931 observer at λ (linear interpolation of the 5 nm table; 0 outside 360-830 nm).
+// CIE 1931 observer at λ (linear interpolation of the 1 nm table, renderer/spectral_tables.h;
+// 0 outside 360-830 nm).
 float cie_x(float lambda);
 float cie_y(float lambda);
 float cie_z(float lambda);
 float cie_d65(float lambda);  // as tabulated (1 at 560 nm)
-// Luminance Y of a spectrum (∫ S ȳ / ∫ ȳ), integrated on the 5 nm grid.
+// Luminance Y of a spectrum (∫ S ȳ / ∫ ȳ), integrated on the CMF table's 1 nm grid.
 double spectrum_to_y(const Spectrum& s);
 double blackbody(double lambda_nm, double kelvin);
 

@@ -12,8 +12,8 @@
 using namespace sweep;
 
 namespace {
-// XYZ of `s` under D65 by the trapezoid rule on a 1 nm grid (independent of the 5 nm sums the
-// renderer uses), normalised so the perfect reflector has Y = 1.
+// XYZ of `s` under D65 by the trapezoid rule on a 1 nm grid (not the film's continuous integral,
+// which the exact fit solves), normalised so the perfect reflector has Y = 1.
 Vec3 reflect_d65_xyz(const Spectrum& s) {
   double X = 0, Y = 0, Z = 0, N = 0;
   for (int l = 360; l <= 830; ++l) {
@@ -28,24 +28,26 @@ Vec3 reflect_d65_xyz(const Spectrum& s) {
 }  // namespace
 
 TEST_CASE("CIE 1931 tables integrate to their known sums", "[color]") {
-  // The CIE 1931 2° functions are normalised to equal areas: each integrates to 106.857 (at 1 nm;
-  // the 5 nm table gives the same to 0.05 %). A misread or shifted table changes these by percents.
-  double sx = 0, sy = 0, sz = 0;
-  for (int i = 0; i < 95; ++i) {
-    double w = (i == 0 || i == 94) ? 2.5 : 5.0;
-    sx += kCieX[i] * w;
-    sy += kCieY[i] * w;
-    sz += kCieZ[i] * w;
+  // The CIE 1931 2° functions at 1 nm (CIE 15:2004) sum to 106.8655, 106.8569 and 106.8923; the
+  // build's table is the 5 nm table Sprague-interpolated (renderer/sprague.h), which gives the same
+  // to 1.1e-6 (ȳ) or less. A misread or shifted table is off by 1e-4 or more (linear interpolation
+  // keeps the sums to 3e-7: test_sprague.cpp checks the interpolation itself).
+  double sx = 0, sy = 0, sz = 0, ty = 0;
+  for (int i = 0; i < kCieSamples; ++i) {
+    sx += kCieX[i];
+    sy += kCieY[i];
+    sz += kCieZ[i];
+    ty += kCieY[i] * ((i == 0 || i == kCieSamples - 1) ? 0.5 : 1.0);
   }
-  CHECK(sy == Approx(106.857).epsilon(5e-4));
-  CHECK(sx == Approx(106.857).epsilon(1e-3));
-  CHECK(sz == Approx(106.857).epsilon(1.5e-3));
-  CHECK(cie_y_integral() == Approx(sy));
+  CHECK(sy == Approx(106.8569).epsilon(1e-5));
+  CHECK(sx == Approx(106.8655).epsilon(1e-5));
+  CHECK(sz == Approx(106.8923).epsilon(1e-5));
+  CHECK(cie_y_integral() == Approx(ty).epsilon(1e-12));
   // D65's chromaticity (0.31272, 0.32903) to 3e-4.
   auto d65 = make_d65(1);
   double X = 0, Y = 0, Z = 0;
-  for (int i = 0; i < 95; ++i) {
-    float l = 360.f + 5 * i;
+  for (int i = 0; i < kCieSamples; ++i) {
+    float l = 360.f + i;
     X += d65->value(l) * kCieX[i];
     Y += d65->value(l) * kCieY[i];
     Z += d65->value(l) * kCieZ[i];
@@ -60,7 +62,8 @@ TEST_CASE("RGB albedo round trip: upsampled, lit by D65, back to the same linear
   // erred by up to ~0.005): the exact fit (renderer/rgb2spec_refine.h) solves the film's own
   // continuous integral to ~1e-5; this independent 1 nm trapezoid rule differs from that integral
   // by < 1e-4, and white (1, 1, 1), the constant 1, comes back as the film's D65 white, which is
-  // 2.2e-4 low in blue against the sRGB matrix's white (test_rgb2spec_exact.cpp has the 1e-4 checks).
+  // 2.0e-5 low in blue against the sRGB matrix's white (2.2e-4 with the 5 nm CMFs interpolated
+  // linearly; measured worst here 2.0e-5; test_rgb2spec_exact.cpp has the 1e-4 checks).
   const Vec3 cases[] = {{0.73f, 0.73f, 0.73f}, {0.63f, 0.065f, 0.05f}, {0.14f, 0.45f, 0.091f}, {0.1f, 0.2f, 0.7f},
                         {0.9f, 0.5f, 0.1f},    {0.02f, 0.02f, 0.3f},   {0.5f, 0.9f, 0.8f},    {0.33f, 0.12f, 0.61f},
                         {1.f, 1.f, 1.f},       {0.f, 0.f, 0.f},        {0.8f, 0.05f, 0.6f}};
@@ -77,20 +80,22 @@ TEST_CASE("RGB albedo round trip: upsampled, lit by D65, back to the same linear
     CHECK(s->max_value() <= 1.0f + 1e-6f);
   }
   WARN("worst round-trip error " << worst);
-  // Grey is all but constant: the film's D65 white (the CIE tables integrated) is 2.2e-4 low in
-  // blue and 0.5e-4 high in red against the sRGB matrix's white, so the spectrum that renders
-  // exactly as (v, v, v) tilts by a few 1e-4 across the range; a non-grey fit tilts by percents.
+  // Grey is all but constant: the film's D65 white (the CIE tables integrated) is 2.0e-5 low in
+  // blue and 0.5e-5 high in red against the sRGB matrix's white, so the spectrum that renders
+  // exactly as (v, v, v) tilts by ~5e-5 across the range (a few 1e-4 with the 5 nm CMFs); a
+  // non-grey fit tilts by percents.
   auto g = make_rgb_albedo({0.3f, 0.3f, 0.3f});
   for (float l : {360.f, 400.f, 550.f, 700.f, 830.f}) CHECK(g->value(l) == Approx(0.3f).epsilon(1e-3));
 }
 
 TEST_CASE("the build-time RGB-to-spectrum table matches a refit of one of its columns", "[color]") {
+  // The generator's inputs: the 1 nm CMFs and D65 linearly interpolated to 1 nm.
   ColorMatching cm;
-  for (int i = 0; i < 95; ++i) {
+  for (int i = 0; i < kCieSamples; ++i) {
     cm.x.push_back(kCieX[i]);
     cm.y.push_back(kCieY[i]);
     cm.z.push_back(kCieZ[i]);
-    cm.illuminant.push_back(kCieD65[i]);
+    cm.illuminant.push_back(cie_d65(360.f + i));
   }
   const int res = kRgb2SpecRes;
   std::vector<float> mine(size_t(3) * res * res * res * 3, 0.f);

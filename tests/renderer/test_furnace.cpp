@@ -55,8 +55,9 @@ TEST_CASE("white furnace: a diffuse sphere of albedo 1 vanishes into the environ
                        << ", pixel sd " << sd << ", n " << n[cls]);
         // Per-pixel noise comes from the four sampled wavelengths (the D65 environment's colour is
         // estimated per sample) and from MIS between light and BSDF samples; the mean over n pixels
-        // must lie within 4 standard errors, plus 0.3 % for the white point of the 5 nm CIE tables
-        // against the sRGB matrix (D65 integrates to (0.9505, 1, 1.0888)). A missing cosine, a
+        // must lie within 4 standard errors, plus 0.3 % for the white point of the CIE tables
+        // against the sRGB matrix (D65 integrates to (0.9505, 1, 1.0888); the film's white is within
+        // 2e-5 of the matrix's with the 1 nm tables, 2.2e-4 with the 5 nm ones). A missing cosine, a
         // wrong MIS weight or a π error moves the mean by far more than that.
         CHECK(std::abs(mean - expected) <= 4 * sd / std::sqrt(n[cls]) + 0.003);
         // 64 spp of stratified samples: pixel noise well under 5 % (measured ≈ 1-2 %).

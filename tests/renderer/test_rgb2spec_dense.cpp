@@ -68,6 +68,7 @@ TEST_CASE("RGB round trip over a 64-cube grid and 80 000 random values by class"
   }
   WARN("boundary: absolute error " << boundary << " (a channel at 0 or 1), white (1,1,1) " << white);
   CHECK(boundary < 1e-6);
-  // White is the constant 1, which the film renders as its D65 white: 2.2e-4 low in blue.
-  CHECK(white < 3e-4);
+  // White is the constant 1, which the film renders as its D65 white: 2.0e-5 low in blue (measured
+  // 1.95e-5; it was 2.2e-4 with the 5 nm CMFs interpolated linearly, and the bound 3e-4).
+  CHECK(white < 3e-5);
 }

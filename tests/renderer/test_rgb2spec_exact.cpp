@@ -100,8 +100,10 @@ TEST_CASE("RGB round trip over a 25-cube grid and random points: interior within
   //   bounds its absolute error, not its relative one: bound 1e-6 of the largest channel
   //   (measured 4e-8; 1e-4 relative holds down to a channel ~4e-4 of the largest).
   // - boundary: a channel at 0 (the sigmoid is never 0) or 1 (only the constant 1 reaches it).
-  //   Absolute error, bound 3e-4: white (1, 1, 1) comes back as the film's D65 white, 2.2e-4 low
-  //   in blue against the sRGB matrix's white; the other boundary values are measured below it.
+  //   Absolute error, bound 3e-4: white (1, 1, 1) comes back as the film's D65 white, 2.0e-5 low
+  //   in blue against the sRGB matrix's white (2.2e-4 with the 5 nm CMFs); the other boundary
+  //   values here are measured below 3e-5 (test_rgb2spec_dense.cpp finds up to 1.6e-4 for a
+  //   channel at 1 on its denser grid).
   const int n = 24;
   double worst_interior = 0, worst_near = 0, worst_boundary = 0;
   auto check = [&](Vec3 rgb) {

@@ -118,10 +118,13 @@ TEST_CASE("pbrt upsampling: the light (17, 12, 4) keeps pbrt's blue loss, the ex
   auto exact = through(RgbUpsampling::Exact), table = through(RgbUpsampling::PbrtTable);
   INFO("exact " << exact[0] << " " << exact[1] << " " << exact[2] << ", pbrt table " << table[0] << " " << table[1] << " " << table[2]);
   for (int k = 0; k < 3; ++k) CHECK(std::abs(exact[k] / L[k] - 1) < 1e-4);
-  // The numpy model through Sweep's film: 16.9976 / 11.9940 / 3.99437 (pbrt's own film: 3.9933).
-  CHECK(table[0] == Approx(16.9976).epsilon(5e-5));
-  CHECK(table[1] == Approx(11.9940).epsilon(5e-5));
-  CHECK(table[2] == Approx(3.99437).epsilon(5e-5));
+  // The numpy model through Sweep's film, whose CMFs are the 5 nm table Sprague-interpolated to
+  // 1 nm: 16.99989 / 11.99620 / 3.99328 (pbrt's own film, the CIE's 1 nm table: 16.99987 /
+  // 11.99627 / 3.99333; Sweep's film with the 5 nm table interpolated linearly gave 16.9976 /
+  // 11.9940 / 3.99437).
+  CHECK(table[0] == Approx(16.99989).epsilon(5e-5));
+  CHECK(table[1] == Approx(11.99620).epsilon(5e-5));
+  CHECK(table[2] == Approx(3.99328).epsilon(5e-5));
   // The default is the exact fit, unchanged.
   SigmoidPolynomial d = rgb_to_sigmoid(Vec3{0.63f, 0.065f, 0.05f}), e = rgb_to_sigmoid(Vec3{0.63f, 0.065f, 0.05f}, RgbUpsampling::Exact);
   CHECK(d.c0 == e.c0);

@@ -108,9 +108,9 @@ TEST_CASE("spectral film: a blackbody emitter seen directly gives Planck's law i
   const auto edges = uniform_edges(nb);
   auto ch = bucket_channels(img, edges);
 
-  // Planck's law as Sweep normalises it: luminance Y = 1 on the 5 nm CIE grid (renderer/spectrum.cpp).
+  // Planck's law as Sweep normalises it: luminance Y = 1 on the 1 nm CIE grid (renderer/spectrum.cpp).
   double y = 0, ybar = cie_y_integral();
-  for (int i = 0; i < 95; ++i) y += blackbody(360 + 5 * i, K) * cie_y(360.f + 5 * i) * ((i == 0 || i == 94) ? 2.5 : 5.0);
+  for (int i = 0; i <= 470; ++i) y += blackbody(360 + i, K) * cie_y(360.f + i) * ((i == 0 || i == 470) ? 0.5 : 1.0);
   const double norm = ybar / y;
   std::vector<double> expect(nb);
   for (int b = 0; b < nb; ++b)
@@ -176,8 +176,8 @@ TEST_CASE("spectral film: the buckets integrated against the CIE curves give the
   // RGB walls, a 5000 K light, dispersive glass whose refractions terminate the secondary
   // wavelengths, gold). They differ by the bucket quantisation: in the buckets a sample's x̄(λ) is
   // replaced by the bucket's mean x̄̄_b, which (a) biases the result by Σ_b ∫_b L (x̄̄_b − x̄) dλ / ∫ȳ
-  // and (b) adds that difference's own noise. 470 buckets of 1 nm (each inside one 5 nm piece of
-  // the linearly interpolated CIE table, so ∫_b x̄ is exact): (a) is computed below for the light's
+  // and (b) adds that difference's own noise. 470 buckets of 1 nm (each one linear piece of
+  // the linearly interpolated 1 nm CIE table, so ∫_b x̄ is exact): (a) is computed below for the light's
   // spectrum, (b) measured from the pixels. At 16 buckets (b) is 20x larger: a pixel's R, G, B from
   // its buckets is then 4.5 % of its luminance off (median; 94 buckets 0.9 %, 470 buckets 0.19 %).
   const int nb = 470;

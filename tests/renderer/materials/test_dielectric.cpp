@@ -205,8 +205,8 @@ TEST_CASE("white furnace: a glass sphere (dispersive or not) vanishes into the e
     PixelMean pm = centre_mean(img);
     // Lossless interfaces and radiance scaling that cancels on the way in and out: every path
     // leaves with weight 1 (less what max_depth 32 truncates, < 1e-6 at R ≤ 0.1 per inner hit).
-    // 4 standard errors of the pixel mean, plus 0.3 % for the D65 white point of the 5 nm CIE
-    // tables (as in test_furnace.cpp).
+    // 4 standard errors of the pixel mean, plus 0.3 % for the D65 white point of the CIE tables
+    // (as in test_furnace.cpp).
     INFO("ior " << ior << ": centre mean " << pm.mean << " ± " << pm.stderr_);
     CHECK(std::abs(pm.mean - 1) <= 4 * pm.stderr_ + 0.003);
   }
