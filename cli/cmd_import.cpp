@@ -1,8 +1,9 @@
-// `sweep import SCENE.pbrt -o SCENE.json [--report] [--strict]`: translates a pbrt-v4 scene into a
+// `sweep import SCENE.pbrt -o SCENE.json [--report] [--strict] [--pbrt-colors]`: translates a pbrt-v4 scene into a
 // Sweep JSON scene (renderer/pbrt/, docs/pbrt-import.md). The translation is checked by loading
 // it as `sweep render` would before anything is written, and the JSON is written atomically, so a
 // bad scene leaves no output. --report prints every directive and parameter met (translated,
-// approximated and how, ignored) on stdout; --strict refuses anything not translated exactly.
+// approximated and how, ignored) on stdout; --strict refuses anything not translated exactly;
+// --pbrt-colors gives RGB reflectances and emitters pbrt-v4's table spectra ("upsampling": "pbrt_table").
 #include <filesystem>
 #include <iostream>
 
@@ -16,7 +17,7 @@ namespace {
 
 struct Opts {
   std::string scene, output;
-  bool report = false, strict = false;
+  bool report = false, strict = false, pbrt_colors = false;
 };
 
 CommandRegistration reg("import", "Translate a pbrt-v4 scene (.pbrt) into a Sweep JSON scene", [](CLI::App& app) {
@@ -25,10 +26,12 @@ CommandRegistration reg("import", "Translate a pbrt-v4 scene (.pbrt) into a Swee
   app.add_option("-o,--output", o->output, "Sweep scene to write (.json)")->required();
   app.add_flag("--report", o->report, "Print what became of every directive and parameter");
   app.add_flag("--strict", o->strict, "Refuse anything approximated or ignored");
+  app.add_flag("--pbrt-colors", o->pbrt_colors,
+               "RGB reflectances and emitters get pbrt-v4's interpolated-table spectra instead of Sweep's exact fit");
   return [o]() {
     require_output_file(o->output, "--output", {".json"});
     std::string folder = std::filesystem::path(o->output).parent_path().string();
-    pbrt::ImportResult r = pbrt::import_pbrt(o->scene, {folder.empty() ? "." : folder, o->strict, o->scene});
+    pbrt::ImportResult r = pbrt::import_pbrt(o->scene, {folder.empty() ? "." : folder, o->strict, o->scene, o->pbrt_colors});
     // The loader validates the translation (paths resolve against the output's folder). Its
     // messages name the output and a JSON path in it; the output is not written when it fails, so
     // the message leads with the pbrt file the user gave.

@@ -8,12 +8,13 @@
 #include <vector>
 
 #include "renderer/math.h"
+#include "renderer/rgb2spec_pbrt.h"
 
 namespace sweep {
 
 constexpr float kLambdaMin = 360.f, kLambdaMax = 830.f;
 constexpr int kNumWavelengths = 4;
-// ∫ ȳ(λ) dλ over the embedded CIE table (5 nm steps), computed at start-up.
+// ∫ ȳ(λ) dλ over the embedded CIE table (1 nm steps), computed at start-up.
 double cie_y_integral();
 
 struct SampledSpectrum {
@@ -131,13 +132,14 @@ class SpectrumAt : public Spectrum {
 using SpectrumPtr = std::shared_ptr<const Spectrum>;
 
 SpectrumPtr make_constant_spectrum(float c);
-// A reflectance (each component in [0,1]) from linear sRGB by the sigmoid-polynomial table.
-SpectrumPtr make_rgb_albedo(Vec3 rgb);
+// A reflectance (each component in [0,1]) from linear sRGB: a sigmoid-polynomial spectrum, by the
+// exact fit (default) or pbrt-v4's interpolated table (renderer/rgb2spec_pbrt.h).
+SpectrumPtr make_rgb_albedo(Vec3 rgb, RgbUpsampling mode = RgbUpsampling::Exact);
 // An unbounded non-negative quantity from linear sRGB (scale × a bounded sigmoid spectrum).
-SpectrumPtr make_rgb_unbounded(Vec3 rgb);
+SpectrumPtr make_rgb_unbounded(Vec3 rgb, RgbUpsampling mode = RgbUpsampling::Exact);
 // An emitter whose colour under the sRGB display is `rgb`: the unbounded spectrum times D65
 // normalised to Y = 1, so RGB (1,1,1) emits D65 white of luminance 1.
-SpectrumPtr make_rgb_illuminant(Vec3 rgb);
+SpectrumPtr make_rgb_illuminant(Vec3 rgb, RgbUpsampling mode = RgbUpsampling::Exact);
 // Planck's law at `kelvin`, normalised to luminance Y = 1, times `scale`.
 SpectrumPtr make_blackbody(float kelvin, float scale = 1);
 // CIE D65 normalised to luminance Y = 1, times `scale`.
@@ -145,12 +147,13 @@ SpectrumPtr make_d65(float scale = 1);
 // Piecewise-linear spectrum through (nm, value) pairs, 0 outside.
 SpectrumPtr make_piecewise_linear(std::vector<float> nm, std::vector<float> values);
 
-// CIE 1931 observer at λ (linear interpolation of the 5 nm table; 0 outside 360-830 nm).
+// CIE 1931 observer at λ (linear interpolation of the 1 nm table, renderer/spectral_tables.h;
+// 0 outside 360-830 nm).
 float cie_x(float lambda);
 float cie_y(float lambda);
 float cie_z(float lambda);
 float cie_d65(float lambda);  // as tabulated (1 at 560 nm)
-// Luminance Y of a spectrum (∫ S ȳ / ∫ ȳ), integrated on the 5 nm grid.
+// Luminance Y of a spectrum (∫ S ȳ / ∫ ȳ), integrated on the CMF table's 1 nm grid.
 double spectrum_to_y(const Spectrum& s);
 double blackbody(double lambda_nm, double kelvin);
 
