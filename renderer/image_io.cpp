@@ -185,6 +185,35 @@ void check_decoded_size(const std::string& path, long long w, long long h, long 
                   w, h, c, gib, limit);
     throw InputError(path + buf);
   }
+  // A header can also claim a size within the limit that its file cannot hold (a few hundred bytes
+  // claiming a gigabyte, which a decoder would allocate and fault in before reading past the
+  // end). No codec Sweep reads compresses better than deflate's ~1032:1, so a file whose float
+  // decode would exceed 8192 times its bytes cannot be a whole image; images below 64 MiB
+  // decoded are never refused by this.
+  std::error_code ec;
+  const double file_bytes = double(fs::file_size(path, ec));
+  const double decoded = double(w) * double(h) * double(c) * 4;
+  if (!ec && decoded > double(64 << 20) && decoded > 8192.0 * file_bytes) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, ": header claims %lldx%lld with %lld channels (%.0f MiB decoded) in a file of %.0f bytes: more than any codec compresses, so the file is truncated or lies",
+                  w, h, c, decoded / double(1 << 20), file_bytes);
+    throw InputError(path + buf);
+  }
+}
+
+// The size a PNG's IHDR chunk claims (width, height, channels from the colour type), or false if
+// the file does not start like a PNG.
+bool png_header_size(const std::string& path, int* w, int* h, int* c) {
+  unsigned char b[26] = {};
+  std::ifstream in(path, std::ios::binary);
+  if (!in.read(reinterpret_cast<char*>(b), sizeof b)) return false;
+  if (std::memcmp(b, "\x89PNG\r\n\x1a\n", 8) != 0 || std::memcmp(b + 12, "IHDR", 4) != 0) return false;
+  auto be32 = [&](int o) { return (uint32_t(b[o]) << 24) | (uint32_t(b[o + 1]) << 16) | (uint32_t(b[o + 2]) << 8) | b[o + 3]; };
+  const uint32_t width = be32(16), height = be32(20);
+  if (width > uint32_t(INT32_MAX) || height > uint32_t(INT32_MAX)) return false;  // PNG's own limit is 2^31 - 1
+  const int channels[] = {1, 0, 3, 3, 2, 0, 4};  // by colour type: grey, -, RGB, palette, grey+alpha, -, RGBA
+  *w = int(width), *h = int(height), *c = b[25] < 7 && channels[b[25]] ? channels[b[25]] : 4;
+  return true;
 }
 
 Image read_exr(const std::string& path) {
@@ -340,6 +369,10 @@ Image read_image(const std::string& path) {
   Image img;
   std::string err;
   int pw = 0, ph = 0, pc = 0;
+  // OpenImageIO's PNG reader decodes while it opens, so its probe cannot refuse a PNG header that
+  // lies (a fuzzed 350-byte file claiming 20000² took 13 s and 7 s of page faults to fail): the
+  // PNG header is read here, first.
+  if (png_header_size(path, &pw, &ph, &pc)) check_decoded_size(path, pw, ph, pc);
   if (oiio().probe(path.c_str(), &pw, &ph, &pc, &err)) check_decoded_size(path, pw, ph, pc);
   if (!oiio().read(path.c_str(), &img, &err)) {
     for (auto& c : err) if (c == '\n' || c == '\r') c = ' ';  // OpenImageIO's messages can span lines

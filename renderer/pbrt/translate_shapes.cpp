@@ -19,15 +19,6 @@ double dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 double len(V3 a) { return std::sqrt(dot(a, a)); }
 json vj(V3 a) { return {a.x, a.y, a.z}; }
 
-bool has_texture(const json& m) {
-  if (m.is_object()) {
-    if (m.contains("texture")) return true;
-    for (auto& [k, v] : m.items())
-      if (has_texture(v)) return true;
-  }
-  return false;
-}
-
 // Triangles with pbrt's orientation rules applied to the index order.
 json mesh(Args& a, std::vector<double> P, std::vector<long long> idx, const std::vector<double>& N, const ShapeContext& c,
           const char* what) {

@@ -106,12 +106,11 @@ std::vector<double> rendered_fraction(const Setup& c, int spp, double* sum) {
 }
 
 Comparison compare(const Setup& c, int spp, const std::vector<double>& ref) {
-  double sq, sr = 0;
+  double sq;
   std::vector<double> q = rendered_fraction(c, spp, &sq);
   double l1 = 0, noise = 0;
   for (size_t i = 0; i < q.size(); ++i) {
     l1 += std::abs(q[i] / sq - ref[i]);
-    sr += ref[i];
     // Binomial error of the hit fraction, expected |error| = sqrt(2/π)·σ (independent samples; the
     // stratified sampler does better).
     double qi = ref[i] * sq;

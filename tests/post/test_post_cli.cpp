@@ -105,6 +105,9 @@ TEST_CASE("bad input: one-line error naming the file or flag, exit code 2, no ou
       {"deconvolve '" + nan_pfm + "' --psf '" + f.psf + "' --noise-sigma 0.01 -o '" + out + "'", "pixel (4, 12) of channel Y is NaN"},
       {"convolve '" + nan_pfm + "' --psf '" + f.psf + "' -o '" + out + "'", "is NaN"},
       {"convolve '" + liar + "' --psf '" + f.psf + "' -o '" + out + "'", "needs 4.47 GiB decoded, over the 2 GiB limit"},
+      // libFuzzer's finding: a PNG whose header OpenImageIO cannot open without decoding (13 s).
+      {"convolve '" SWEEP_SOURCE_DIR "/tests/fuzz/corpus/image/regression-png-20000sq-header-in-350-bytes.png' --psf '" + f.psf + "' -o '" + out + "'",
+       "needs 4.47 GiB decoded, over the 2 GiB limit"},
       // One rule for output names (render, psf, convolve, deconvolve, noise): EXR data in a .exr.
       {"convolve '" + f.image + "' --psf '" + f.psf + "' -o '" + f.dir.file("x.png") + "'", "x.png: the file name must end in .exr"},
       {"noise '" + f.image + "' --gaussian 0.1 --seed 1 -o '" + f.dir.file("x.tif") + "'", "--output"},
