@@ -76,14 +76,9 @@ void EmbreeScene::build(const std::vector<SceneObject>& objects) {
   rtcCommitScene(scene_);
 }
 
-namespace {
-// Every ray is checked here, where all of them pass, and one Embree cannot trace misses (ray.h).
-// Six comparisons a ray.
-bool traceable(Vec3 o, Vec3 d) { return ray_traceable(o, d); }
-}  // namespace
-
 bool EmbreeScene::intersect(const Ray& r, SurfaceHit& h) const {
-  if (!traceable(r.o, r.d)) return false;
+  // Every ray passes here: one Embree cannot trace misses instead of aborting it (ray.h).
+  if (!ray_traceable(r.o, r.d)) return false;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh;
@@ -126,7 +121,7 @@ bool EmbreeScene::intersect(const Ray& r, SurfaceHit& h) const {
 }
 
 bool EmbreeScene::occluded(Vec3 o, Vec3 d, float tmax, float time) const {
-  if (!traceable(o, d)) return false;
+  if (!ray_traceable(o, d)) return false;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRay ray;

@@ -371,9 +371,8 @@ Image read_image(const std::string& path) {
   int pw = 0, ph = 0, pc = 0;
   // OpenImageIO's PNG reader decodes while it opens, so its probe cannot refuse a PNG header that
   // lies (a fuzzed 350-byte file claiming 20000² took 13 s and 7 s of page faults to fail): the
-  // PNG header is read here, first.
-  if (png_header_size(path, &pw, &ph, &pc)) check_decoded_size(path, pw, ph, pc);
-  if (oiio().probe(path.c_str(), &pw, &ph, &pc, &err)) check_decoded_size(path, pw, ph, pc);
+  // PNG header is read here instead (and OIIO's open is then not paid twice).
+  if (png_header_size(path, &pw, &ph, &pc) || oiio().probe(path.c_str(), &pw, &ph, &pc, &err)) check_decoded_size(path, pw, ph, pc);
   if (!oiio().read(path.c_str(), &img, &err)) {
     for (auto& c : err) if (c == '\n' || c == '\r') c = ' ';  // OpenImageIO's messages can span lines
     while (!err.empty() && err.back() == ' ') err.pop_back();

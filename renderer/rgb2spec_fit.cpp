@@ -39,7 +39,7 @@ std::array<double, 3> reflectance_to_srgb(const ColorMatching& cm, const Coeffs&
   return mul(kXyzToSrgb, reflectance_xyz(cm, c));
 }
 
-static std::array<double, 3> xyz_to_lab(const std::array<double, 3>& xyz, const std::array<double, 3>& white) {
+std::array<double, 3> xyz_to_lab(const std::array<double, 3>& xyz, const std::array<double, 3>& white) {
   auto f = [](double t) {
     const double d = 6.0 / 29.0;
     return t > d * d * d ? std::cbrt(t) : t / (3 * d * d) + 4.0 / 29.0;
@@ -48,8 +48,7 @@ static std::array<double, 3> xyz_to_lab(const std::array<double, 3>& xyz, const 
   return {116 * fy - 16, 500 * (fx - fy), 200 * (fy - fz)};
 }
 
-static bool solve3(double A[3][3], double b[3], double x[3]) {
-  // Gaussian elimination with partial pivoting.
+bool solve3_pivoted(double A[3][3], double b[3], double x[3]) {
   int p[3] = {0, 1, 2};
   for (int k = 0; k < 3; ++k) {
     int best = k;
@@ -93,7 +92,7 @@ double fit_rgb(const ColorMatching& cm, const std::array<double, 3>& rgb, Coeffs
       for (int i = 0; i < 3; ++i) J[i][j] = (rp[i] - rm[i]) / (2 * h);
     }
     double b[3] = {-r[0], -r[1], -r[2]}, dx[3];
-    if (!solve3(J, b, dx)) break;
+    if (!solve3_pivoted(J, b, dx)) break;
     // Damped step: the sigmoid saturates, and full steps from a poor start overshoot.
     double step = std::sqrt(dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]);
     double scale = step > 50 ? 50 / step : 1;

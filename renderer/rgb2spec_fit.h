@@ -25,6 +25,11 @@ extern const double kSrgbToXyz[3][3];
 // The linear sRGB colour of reflectance `c` lit by the illuminant, normalised so that a perfect
 // white reflector gives (1, 1, 1).
 std::array<double, 3> reflectance_to_srgb(const ColorMatching& cm, const Coeffs& c);
+// CIELAB of `xyz` against the white `white` (CIE 15: the cube root above (6/29)³, linear below).
+std::array<double, 3> xyz_to_lab(const std::array<double, 3>& xyz, const std::array<double, 3>& white);
+// A x = b by Gaussian elimination with partial pivoting (A and b are overwritten); false when a
+// pivot is below 1e-15. The fits' 3 × 3 Gauss-Newton steps (this one and rgb2spec_pbrt.cpp's).
+bool solve3_pivoted(double A[3][3], double b[3], double x[3]);
 // Fits coefficients for `rgb` starting from `start`; returns the final CIELAB residual norm.
 double fit_rgb(const ColorMatching& cm, const std::array<double, 3>& rgb, Coeffs& c);
 

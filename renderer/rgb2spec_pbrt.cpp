@@ -7,6 +7,7 @@
 #include <memory>
 #include <mutex>
 
+#include "renderer/rgb2spec_fit.h"
 #include "renderer/spectral_tables.h"
 
 namespace sweep {
@@ -76,14 +77,9 @@ const Objective& objective() {
 
 std::array<double, 3> lab_of_rgb(const double rgb[3]) {
   const Objective& o = objective();
-  double xyz[3];
+  std::array<double, 3> xyz;
   for (int i = 0; i < 3; ++i) xyz[i] = kRgbToXyz[i][0] * rgb[0] + kRgbToXyz[i][1] * rgb[1] + kRgbToXyz[i][2] * rgb[2];
-  auto f = [](double t) {
-    const double d = 6.0 / 29.0;
-    return t > d * d * d ? std::cbrt(t) : t / (d * d * 3.0) + 4.0 / 29.0;
-  };
-  double fx = f(xyz[0] / o.white[0]), fy = f(xyz[1] / o.white[1]), fz = f(xyz[2] / o.white[2]);
-  return {116 * fy - 16, 500 * (fx - fy), 200 * (fy - fz)};
+  return xyz_to_lab(xyz, {o.white[0], o.white[1], o.white[2]});
 }
 
 // CIELAB(target) − CIELAB(spectrum of c).
@@ -97,37 +93,6 @@ std::array<double, 3> residual(const std::array<double, 3>& c, const std::array<
   }
   auto lab = lab_of_rgb(out);
   return {target_lab[0] - lab[0], target_lab[1] - lab[1], target_lab[2] - lab[2]};
-}
-
-// A x = b by LU decomposition with partial pivoting; false if a pivot is below 1e-15.
-bool lu_solve(double A[3][3], const double b[3], double x[3]) {
-  int p[3] = {0, 1, 2};
-  for (int i = 0; i < 3; ++i) {
-    int imax = i;
-    double best = 0;
-    for (int k = i; k < 3; ++k)
-      if (std::abs(A[p[k]][i]) > best) {
-        best = std::abs(A[p[k]][i]);
-        imax = k;
-      }
-    if (best < 1e-15) return false;
-    std::swap(p[i], p[imax]);
-    for (int j = i + 1; j < 3; ++j) {
-      A[p[j]][i] /= A[p[i]][i];
-      for (int k = i + 1; k < 3; ++k) A[p[j]][k] -= A[p[j]][i] * A[p[i]][k];
-    }
-  }
-  double y[3];
-  for (int i = 0; i < 3; ++i) {
-    y[i] = b[p[i]];
-    for (int k = 0; k < i; ++k) y[i] -= A[p[i]][k] * y[k];
-  }
-  for (int i = 2; i >= 0; --i) {
-    x[i] = y[i];
-    for (int k = i + 1; k < 3; ++k) x[i] -= A[p[i]][k] * x[k];
-    x[i] /= A[p[i]][i];
-  }
-  return true;
 }
 
 using Column = std::array<std::array<float, 3>, kPbrtTableRes>;
@@ -199,9 +164,8 @@ double pbrt_gauss_newton(const std::array<double, 3>& rgb, std::array<double, 3>
       std::array<double, 3> r0 = residual(lo, target), r1 = residual(hi, target);
       for (int j = 0; j < 3; ++j) J[j][i] = (r1[j] - r0[j]) / (2 * eps);
     }
-    double x[3];
-    const double b[3] = {r[0], r[1], r[2]};
-    if (!lu_solve(J, b, x)) break;  // pbrt's generator would stop with an error here
+    double x[3], b[3] = {r[0], r[1], r[2]};
+    if (!solve3_pivoted(J, b, x)) break;  // pbrt's generator would stop with an error here
     r2 = 0;
     for (int j = 0; j < 3; ++j) {
       c[j] -= x[j];

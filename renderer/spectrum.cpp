@@ -12,20 +12,13 @@
 namespace sweep {
 namespace {
 
-// Linear interpolation of a table at 360..830 nm in 5 nm steps (D65).
+// Linear interpolation of a table of n values at 360 nm, 360 + step, ..., 0 outside (D65 at 5 nm,
+// the CMFs at 1 nm).
+template <int n, int step>
 float table_lookup(const float* t, float lambda) {
-  float f = (lambda - kLambdaMin) / 5.f;
-  if (!(f >= 0) || f > 94) return 0;
-  int i = std::min(int(f), 93);
-  float a = f - i;
-  return (1 - a) * t[i] + a * t[i + 1];
-}
-
-// The same for the 1 nm CMF tables (kCieSamples values).
-float cmf_lookup(const float* t, float lambda) {
-  float f = lambda - kLambdaMin;
-  if (!(f >= 0) || f > kCieSamples - 1) return 0;
-  int i = std::min(int(f), kCieSamples - 2);
+  float f = (lambda - kLambdaMin) / float(step);
+  if (!(f >= 0) || f > n - 1) return 0;
+  int i = std::min(int(f), n - 2);
   float a = f - i;
   return (1 - a) * t[i] + a * t[i + 1];
 }
@@ -92,7 +85,7 @@ class TabulatedSpectrum final : public SpectrumAt<TabulatedSpectrum> {
   TabulatedSpectrum(const float* t, float scale) : t_(t), scale_(scale) {
     max_ = scale * *std::max_element(t, t + 95);
   }
-  float value(float l) const override { return scale_ * table_lookup(t_, l); }
+  float value(float l) const override { return scale_ * table_lookup<95, 5>(t_, l); }  // a 5 nm table (D65)
   float max_value() const override { return max_; }
  private:
   const float* t_;
@@ -151,10 +144,10 @@ double cie_y_integral() {
   return v;
 }
 
-float cie_x(float l) { return cmf_lookup(kCieX, l); }
-float cie_y(float l) { return cmf_lookup(kCieY, l); }
-float cie_z(float l) { return cmf_lookup(kCieZ, l); }
-float cie_d65(float l) { return table_lookup(kCieD65, l); }
+float cie_x(float l) { return table_lookup<kCieSamples, 1>(kCieX, l); }
+float cie_y(float l) { return table_lookup<kCieSamples, 1>(kCieY, l); }
+float cie_z(float l) { return table_lookup<kCieSamples, 1>(kCieZ, l); }
+float cie_d65(float l) { return table_lookup<95, 5>(kCieD65, l); }
 
 double blackbody(double lambda_nm, double T) {
   const double c = 299792458.0, h = 6.62606957e-34, kb = 1.3806488e-23;

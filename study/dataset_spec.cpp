@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "renderer/error.h"
@@ -213,9 +214,15 @@ DatasetSpec dataset_spec_from_json(json j, const std::string& file) {
   // combination of values inside the ranges causes is not caught here; render reports it per item.
   if (s.resolution && !s.pixel_pitch)
     fail(file, "resolution", "needs a base camera with sensor_width (the pixel pitch is kept)");
+  std::set<std::vector<std::string>> loaded;  // the extreme items of a spec with few draws coincide
   auto must_load = [&](const PlannedItem& item, const std::string& what) {
     std::vector<std::string> all = s.set;
     all.insert(all.end(), item.overrides.begin(), item.overrides.end());
+    // (sampler.seed differs per item and does not decide whether a scene loads.)
+    std::vector<std::string> key;
+    for (const auto& o : all)
+      if (o.rfind("sampler.seed=", 0) != 0) key.push_back(o);
+    if (!loaded.insert(key).second) return;
     try {
       load_scene(s.scene, all);
     } catch (const InputError& e) {

@@ -1,5 +1,9 @@
 #include "renderer/base/texture.h"
 
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
 namespace sweep {
 namespace {
 
@@ -23,6 +27,20 @@ Vec3 rgb_from(const json& v, Params& owner, const std::string& key) {
   return c;
 }
 
+// Every spectrum a scene gives (a colour, an emitter's radiance) at most this: each value fitting a
+// float is not enough, since an RGB times its "scale" can overflow (1e30 × 1e30 reached the
+// RGB-to-spectrum lookup as inf and crashed it), an emitter's 2·max scaling can (3e38 became
+// NaN samples, silently dropped), and the film's float sums of spp × radiance × throughput overflow
+// long before 3e38. 1e20 is far above any light a scene needs.
+constexpr float kMaxSpectrumValue = 1e20f;
+
+void check_magnitude(float m, Params& p, const std::string& key) {
+  if (m <= kMaxSpectrumValue) return;
+  char got[32];
+  std::snprintf(got, sizeof got, "%g", double(m));
+  p.fail(key, std::string("values up to 1e20 (the film's float sums overflow beyond); got ") + got);
+}
+
 }  // namespace
 
 TexturePtr make_constant_texture(SpectrumPtr s) { return std::make_shared<ConstantTexture>(std::move(s)); }
@@ -35,6 +53,7 @@ SpectrumPtr parse_spectrum(Params& owner, const std::string& key, SpectrumKind k
   };
   auto from_rgb = [&](Vec3 c, RgbUpsampling mode = RgbUpsampling::Exact) {
     check_albedo(c);
+    check_magnitude(std::max({c.x, c.y, c.z}), owner, key);
     switch (kind) {
       case SpectrumKind::Albedo: return make_rgb_albedo(c, mode);
       case SpectrumKind::Unbounded: return make_rgb_unbounded(c, mode);
@@ -45,6 +64,7 @@ SpectrumPtr parse_spectrum(Params& owner, const std::string& key, SpectrumKind k
     float c = v.get<float>();
     if (!std::isfinite(c) || c < 0) owner.fail(key, "must be finite and >= 0");
     check_albedo({c, c, c});
+    check_magnitude(c, owner, key);
     return kind == SpectrumKind::Illuminant ? make_d65(c) : make_constant_spectrum(c);
   }
   if (v.is_array()) return from_rgb(rgb_from(v, owner, key));
@@ -84,6 +104,7 @@ SpectrumPtr parse_spectrum(Params& owner, const std::string& key, SpectrumKind k
     p.fail("expected one of rgb, blackbody, d65, spectrum");
   }
   p.check_unused();
+  check_magnitude(s->max_value(), owner, key);  // a blackbody's or a tabulated spectrum's scale
   return s;
 }
 
