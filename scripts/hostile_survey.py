@@ -74,6 +74,7 @@ def cases(sweep):
         ("newline inside a key", 4, {"s.json": g.replace('"film"', '"fi\\nlm": {}, "film"')}, "render s.json -o o.exr", "bad"),
         ("libpng error on a corrupt texture", 4, {"t.png": b"\x89PNG\r\n\x1a\n garbage", "s.json": g.replace(GREY, '"reflectance": {"texture": "image", "file": "t.png"}')}, "render s.json -o o.exr", "bad"),
         ("NaN pixel into convolve", 5, {"nan.pfm": b"Pf\n2 2\n-1.0\n" + struct.pack("<4f", 0.5, float("nan"), 0.5, 0.5)}, "convolve nan.pfm --psf nan.pfm -o o.exr", "bad"),
+        ("emitter RGB 1e30 times scale 1e30", 1, {"s.json": g.replace('"radiance": [5, 5, 5]', '"radiance": {"rgb": [1e30, 1, 1], "scale": 1e30}')}, "render s.json -o o.exr", "bad"),
         ("zero-area emitter", 5, {"s.json": g.replace('"edge2": [0, 0, 2]', '"edge2": [0, 0, 0]')}, "render s.json -o o.exr", "bad"),
         ("rl --iterations 1e8", 5, {"i.pfm": b"Pf\n2 2\n-1.0\n" + struct.pack("<4f", 0.5, 0.5, 0.5, 0.5)}, "deconvolve i.pfm --psf i.pfm --method rl --iterations 100000000 -o o.exr", "bad"),
         ("seed beyond 2^53", 5, {"s.json": g}, "render s.json -o o.exr --seed 9007199254740993", "bad"),
