@@ -196,7 +196,8 @@ add_test(NAME python_sweep_data
 # sweep dataset on a real one-node Slurm cluster (tests/slurm/dataset.sh; about a minute): skipped
 # (exit 77) where Slurm is not installed (scripts/setup installs it).
 add_test(NAME slurm_dataset COMMAND ${CMAKE_SOURCE_DIR}/tests/slurm/dataset.sh $<TARGET_FILE:sweep> ${CMAKE_SOURCE_DIR})
-set_tests_properties(slurm_dataset PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
+# Under the sanitizers its renders take over its 600 s (the cluster part passes): slow_sanitized.
+set_tests_properties(slurm_dataset PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE LABELS slow_sanitized)
 
 # --- The Python module `import sweep` (python/module.cpp: a thin layer over the core, like cli/),
 # for /usr/bin/python3 with Debian's pybind11-dev, into build/python/ beside a link to the
