@@ -15,7 +15,10 @@
 # spool/ (slurmd), run/ (pid files), log/ (slurmctld.log, slurmd.log, jobcomp.txt).
 #
 # Environment: SWEEP_SLURM_PORT (default 6817) is slurmctld's port, slurmd takes the next
-# one; SWEEP_SLURM_TIMEOUT (default 60) bounds the wait for the node to turn idle.
+# one; SWEEP_SLURM_TIMEOUT (default 60) bounds the wait for the node to turn idle;
+# SWEEP_SLURM_OWNER (a test script's $$) is recorded in DIR/owner.pid: a later `start` stops
+# any cluster whose recorded owner has died (a test killed by a timeout or SIGKILL never ran
+# its trap, and its daemons would hold the port and fail every later run).
 # Exit 77 (skip) when the Slurm or munge binaries are missing (tests/slurm/install.sh).
 set -euo pipefail
 
@@ -113,6 +116,40 @@ marked_pids() {
     done
 }
 
+# The SWEEP_SLURM_DIR of every running Sweep test daemon, once each.
+marked_dirs() {
+    local c p comm
+    for c in /proc/[0-9]*/comm; do
+        p=${c#/proc/}; p=${p%/comm}
+        { read -r comm < "$c"; } 2>/dev/null || continue
+        case "$comm" in
+            slurmstepd|slurmd|slurmctld|munged) ;;
+            *) continue ;;
+        esac
+        tr '\0' '\n' < "/proc/$p/environ" 2>/dev/null | sed -n 's/^SWEEP_SLURM_DIR=//p'
+    done | sort -u
+}
+
+# Stops the clusters of other folders whose recorded owner (DIR/owner.pid) is dead, or whose
+# folder is gone. A cluster started by hand records no owner and is left alone.
+reap_orphans() {
+    local other owner
+    while read -r other; do
+        [ -n "$other" ] && [ "$other" != "$dir" ] || continue
+        if [ -d "$other" ]; then
+            [ -s "$other/owner.pid" ] || continue
+            owner=$(tr -dc 0-9 < "$other/owner.pid")
+            [ -n "$owner" ] && [ -d "/proc/$owner" ] && continue
+        fi
+        log "stopping the orphaned cluster in $other (its owner has exited)"
+        if [ -d "$other" ]; then
+            ( dir=$other; do_stop ) >&2 || true
+        else
+            ( dir=$other; for p in $(marked_pids); do kill -KILL "$p" 2>/dev/null || true; done )
+        fi
+    done < <(marked_dirs)
+}
+
 do_start() {
     local t0 t1 cpus mem_kb mem_mb port sport key name pf state i
 
@@ -141,6 +178,13 @@ do_start() {
             do_stop >&2
             ;;
     esac
+
+    if [ -n "${SWEEP_SLURM_OWNER:-}" ]; then
+        echo "$SWEEP_SLURM_OWNER" > "$dir/owner.pid"
+    else
+        rm -f "$dir/owner.pid"
+    fi
+    reap_orphans
 
     port=${SWEEP_SLURM_PORT:-6817}
     sport=$((port + 1))

@@ -31,6 +31,7 @@ finish() {
 trap finish EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
+export SWEEP_SLURM_OWNER=$$  # a later run stops this cluster if this script dies without its trap
 conf=$("$cluster" start "$tmp/cluster") || fail "cluster start"
 started=1
 eval "$conf"

@@ -54,6 +54,7 @@ trap 'exit 130' INT TERM
 # ---- start
 t=$(date +%s%3N)
 rc=0
+export SWEEP_SLURM_OWNER=$$  # a later run stops this cluster if this script dies without its trap
 env_line=$("$cluster" start "$tmp/cluster") || rc=$?
 [ "$rc" -eq 77 ] && { rm -rf "$tmp"; trap - EXIT; exit 77; }
 started=1
