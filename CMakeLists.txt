@@ -111,7 +111,7 @@ set_property(SOURCE renderer/install_paths.cpp APPEND PROPERTY COMPILE_DEFINITIO
 target_link_libraries(sweep_core
   PUBLIC nlohmann_json::nlohmann_json embree TBB::tbb
   PRIVATE OpenEXR::OpenEXR tinyobjloader::tinyobjloader PkgConfig::FFTW3F ${FFTW3F_THREADS_LIB} PkgConfig::XXHASH
-          Threads::Threads ${CMAKE_DL_LIBS})
+          Threads::Threads ${CMAKE_DL_LIBS} mvec)  # mvec: glibc's vector logf (renderer/spectrum.cpp)
 
 # OpenImageIO (every format but EXR) lives in a module loaded on first use: Debian's OIIO links
 # ~260 shared libraries, which would cost every command most of a second at start-up. The core

@@ -202,14 +202,6 @@ struct VisibleDensity {
 };
 const VisibleDensity kVisible;
 
-// Inverse of the CDF (tanh(a(λ − 538)) + t_lo) / (t_hi + t_lo); since tanh(a(λ − 538)) = t at the
-// sample, its density sech² = 1 − t² comes without a cosh (every camera sample draws four).
-float sample_visible(float u, float* pdf) {
-  float t = u * (kVisible.t_hi + kVisible.t_lo) - kVisible.t_lo;
-  *pdf = kVisible.norm * (1 - t * t);
-  float atanh_t = 0.5f * std::log((1 + t) / (1 - t));
-  return std::clamp(kVisible.centre + atanh_t / kVisible.a, kLambdaMin, kLambdaMax);
-}
 }  // namespace
 
 float visible_wavelength_pdf(float lambda) {
@@ -218,13 +210,27 @@ float visible_wavelength_pdf(float lambda) {
   return kVisible.norm / (c * c);
 }
 
+// glibc's libmvec (libc6): four logf at once, within 4 ulp. Every camera sample draws four
+// wavelengths, and four scalar logf calls cost about 3 % of a Cornell-room render.
+extern "C" __m128 _ZGVbN4v_logf(__m128);
+
+// The four wavelengths at u + i/4 (mod 1), each by the inverse of the CDF
+// (tanh(a(λ − 538)) + t_lo) / (t_hi + t_lo); since tanh(a(λ − 538)) = t at the sample, its
+// density sech² = 1 − t² comes without a cosh.
 SampledWavelengths SampledWavelengths::sample_visible(float u) {
+  static_assert(kNumWavelengths == 4);
+  const __m128 one = _mm_set1_ps(1.f);
+  __m128 ui = _mm_add_ps(_mm_set1_ps(u), _mm_setr_ps(0.f, 0.25f, 0.5f, 0.75f));
+  ui = _mm_sub_ps(ui, _mm_and_ps(_mm_cmpge_ps(ui, one), one));
+  const __m128 t = _mm_sub_ps(_mm_mul_ps(ui, _mm_set1_ps(kVisible.t_hi + kVisible.t_lo)), _mm_set1_ps(kVisible.t_lo));
+  const __m128 pdf = _mm_mul_ps(_mm_set1_ps(kVisible.norm), _mm_sub_ps(one, _mm_mul_ps(t, t)));
+  // atanh t = ½ log((1 + t) / (1 − t))
+  const __m128 log_ratio = _ZGVbN4v_logf(_mm_div_ps(_mm_add_ps(one, t), _mm_sub_ps(one, t)));
+  __m128 lambda = _mm_add_ps(_mm_set1_ps(kVisible.centre), _mm_mul_ps(log_ratio, _mm_set1_ps(0.5f / kVisible.a)));
+  lambda = _mm_min_ps(_mm_max_ps(lambda, _mm_set1_ps(kLambdaMin)), _mm_set1_ps(kLambdaMax));
   SampledWavelengths w;
-  for (int i = 0; i < kNumWavelengths; ++i) {
-    float ui = u + float(i) / kNumWavelengths;
-    if (ui >= 1) ui -= 1;
-    w.lambda[i] = sweep::sample_visible(ui, &w.pdf[i]);
-  }
+  _mm_storeu_ps(w.lambda.data(), lambda);
+  _mm_storeu_ps(w.pdf.data(), pdf);
   return w;
 }
 
