@@ -1,6 +1,9 @@
 #include "camera/otf.h"
 
 #include <cmath>
+#include <cstdio>
+
+#include "renderer/error.h"
 
 namespace sweep {
 namespace {
@@ -13,10 +16,33 @@ constexpr double kGLw[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458
 double max_radius(const OtfSetup& s) { return 0.5 * s.A * (std::abs(s.w) * s.T / 2 + s.s_max); }
 double max_f(const OtfSetup& s) { return std::max(s.f, s.f_max); }
 
+// Each value costs ~0.5 µs per panel and a figure of merit takes ~10³ values: beyond 2·10⁴ panels
+// (A ≈ 10⁴ px for the default analysis, whose frequency curves reach |f| = 0.5) one `sweep mtf`
+// would run for minutes to hours. Refused with the number, before any quadrature.
+void check_panels(const OtfSetup& p, double m_par, double panels) {
+  constexpr double kMaxPanels = 2e4;
+  if (!(panels > kMaxPanels)) return;
+  char msg[320];
+  std::snprintf(msg, sizeof msg,
+                "focus-sweep OTF: A = %g, |w| = %g, T = %g, |f| = %g and |m| = %g need %.3g quadrature panels per "
+                "value (at most %.0f): lower A, w, T, f or the motion range",
+                p.A, std::abs(p.w), p.T, p.f, std::abs(m_par), panels, kMaxPanels);
+  throw InputError(msg);
+}
+
+// The setup, once its static part (no motion, the largest |f|) is known to be affordable: before
+// the transform tables are sized from it.
+const OtfSetup& checked(const OtfSetup& s) {
+  OtfSetup at_max = s;
+  at_max.f = max_f(s);
+  check_panels(at_max, 0, 2 * s.A * std::abs(s.w) * at_max.f * s.T);
+  return s;
+}
+
 }  // namespace
 
 FocusSweepOtf::FocusSweepOtf(std::shared_ptr<const Bokeh> b, const OtfSetup& setup)
-    : bokeh_(std::move(b)), setup_(setup), transform_(*bokeh_, setup.angle, max_radius(setup) * max_f(setup) + 0.1) {}
+    : bokeh_(std::move(b)), setup_(checked(setup)), transform_(*bokeh_, setup.angle, max_radius(setup) * max_f(setup) + 0.1) {}
 
 double FocusSweepOtf::volume() const { return setup_.T * bokeh_->efficiency() * kPiD * setup_.A * setup_.A / 4; }
 
@@ -29,6 +55,7 @@ std::complex<double> FocusSweepOtf::normalised_at(double f, double s, double m_p
   // far below 1e-9. |wt − s| has a kink at t = s/w: a panel boundary.
   double freq = 0.5 * p.A * std::abs(p.w) * p.f + std::abs(m_par) * p.f;  // cycles per second, at most
   double panel = freq > 0 ? 0.25 / freq : p.T;
+  check_panels(p, m_par, p.T / panel);
   std::vector<double> breaks{a};
   if (p.w != 0 && s / p.w > a && s / p.w < b) breaks.push_back(s / p.w);
   breaks.push_back(b);

@@ -85,8 +85,8 @@ def cases(sweep):
     return out
 
 
-def run(sweep, argv, folder, limit_bytes):
-    """Exit status (or None when killed at 60 s), stderr, seconds and peak RSS in MiB of one run."""
+def run(sweep, argv, folder, limit_bytes, time_limit=60):
+    """Exit status (or None when killed at time_limit s), stderr, seconds and peak RSS in MiB of one run."""
     err_path = os.path.join(folder, ".stderr")
     t0 = time.time()
     pid = os.fork()
@@ -108,7 +108,7 @@ def run(sweep, argv, folder, limit_bytes):
         if done:
             code = os.waitstatus_to_exitcode(status)
             break
-        if time.time() - t0 > 60:
+        if time.time() - t0 > time_limit:
             os.kill(pid, 9)
             _, status, usage = os.wait4(pid, 0)
             break
