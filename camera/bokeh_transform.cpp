@@ -6,9 +6,12 @@
 
 namespace sweep {
 
+// Bessel functions by glibc's j0/j1 (POSIX libm: rational approximations, the asymptotic form for
+// large arguments, a few ulp), not std::cyl_bessel_j: libstdc++'s series and recurrences take
+// O(z) steps, which made `sweep mtf --bokeh disc --A 2000` spend 98 % of its 17 s in them.
 double jinc(double z) {
   if (std::abs(z) < 1e-6) return 1 - z * z / 8;
-  return 2 * std::cyl_bessel_j(1.0, std::abs(z)) / std::abs(z);
+  return 2 * ::j1(std::abs(z)) / std::abs(z);
 }
 
 double sinc(double z) { return std::abs(z) < 1e-6 ? 1 - z * z / 6 : std::sin(z) / z; }
@@ -59,7 +62,7 @@ void BokehTransform::build_hankel(const Bokeh& b, double q_max) {
   table_.assign(n, 0.0);
   tbb::parallel_for(size_t(0), n, [&](size_t i) {
     double q = double(i) * dq_, s = 0;
-    for (size_t k = 0; k < r.size(); ++k) s += wt[k] * std::cyl_bessel_j(0.0, 2 * kPiD * q * r[k]);
+    for (size_t k = 0; k < r.size(); ++k) s += wt[k] * ::j0(2 * kPiD * q * r[k]);
     table_[i] = s;
   });
 }

@@ -52,7 +52,7 @@ static nlohmann::json dft_comparison(const MtfSetup& st, const FocusSweepOtf& ot
 }
 
 nlohmann::json mtf_analysis(const MtfSetup& st, const std::string& spec, bool with_dft, std::string* csv) {
-  OtfSetup os{st.A, st.w, st.T, st.f, st.angle, st.rho * st.S / 2, 0.5};
+  OtfSetup os{st.A, st.w, st.T, st.f, st.angle, st.rho * st.S / 2, 0.5, st.rho * st.M / 2};
   FocusSweepOtf otf(st.bokeh, os);
   Figures fig = measured_figures(otf, st.S, st.M, st.rho, st.n_s, st.n_m);
   nlohmann::json j = {{"bokeh", st.bokeh->describe()}, {"A", st.A}, {"w", st.w}, {"T", st.T}, {"S", st.S},

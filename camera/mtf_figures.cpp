@@ -42,7 +42,7 @@ nlohmann::json table1(double A, double w, double T, double S, double f, const st
   for (std::string name : {"disc", "bowl"}) {
     double M = name == "disc" ? A * w / std::sqrt(3.0) : A * w;
     std::shared_ptr<const Bokeh> b = make_bokeh_from_spec(name);
-    OtfSetup setup{A, w, T, f, 0, S / 2};
+    OtfSetup setup{A, w, T, f, 0, S / 2, 0, M / 2};
     FocusSweepOtf otf(b, setup);
     Figures th = theory_figures(name, A, w, T, S, M, f);
     nlohmann::json measured = nlohmann::json::array();

@@ -16,11 +16,12 @@ constexpr double kGLw[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458
 double max_radius(const OtfSetup& s) { return 0.5 * s.A * (std::abs(s.w) * s.T / 2 + s.s_max); }
 double max_f(const OtfSetup& s) { return std::max(s.f, s.f_max); }
 
-// Each value costs ~0.5 µs per panel and a figure of merit takes ~10³ values: beyond 2·10⁴ panels
-// (A ≈ 10⁴ px for the default analysis, whose frequency curves reach |f| = 0.5) one `sweep mtf`
-// would run for minutes to hours. Refused with the number, before any quadrature.
+// Each value costs ~0.5 µs per panel and a figure of merit takes ~10³ values: beyond 10⁴ panels
+// (A ≈ 5·10³ px for the default analysis, whose frequency curves reach |f| = 0.5) one `sweep mtf`
+// would run for minutes to hours (the clipped bowl, 15 s at A = 19000). Refused with the number,
+// before any quadrature.
 void check_panels(const OtfSetup& p, double m_par, double panels) {
-  constexpr double kMaxPanels = 2e4;
+  constexpr double kMaxPanels = 1e4;
   if (!(panels > kMaxPanels)) return;
   char msg[320];
   std::snprintf(msg, sizeof msg,
@@ -30,12 +31,13 @@ void check_panels(const OtfSetup& p, double m_par, double panels) {
   throw InputError(msg);
 }
 
-// The setup, once its static part (no motion, the largest |f|) is known to be affordable: before
-// the transform tables are sized from it.
+// The setup, once its largest case (|f| and |m_par| at their maxima) is known to be affordable:
+// before the transform tables are sized from it.
 const OtfSetup& checked(const OtfSetup& s) {
   OtfSetup at_max = s;
   at_max.f = max_f(s);
-  check_panels(at_max, 0, 2 * s.A * std::abs(s.w) * at_max.f * s.T);
+  // The panel count of normalised_at() at the largest |f| and |m_par|.
+  check_panels(at_max, s.m_max, 4 * s.T * (0.5 * s.A * std::abs(s.w) + s.m_max) * at_max.f);
   return s;
 }
 

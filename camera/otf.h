@@ -27,6 +27,7 @@ struct OtfSetup {
   double angle = 0;    // direction of f, radians from +x (x right, y down the rows)
   double s_max = 0.5;  // largest |s| that will be asked for (sizes the transform tables)
   double f_max = 0;    // largest |f| normalised_at() will be asked for (0: f)
+  double m_max = 0;    // largest |m_par| that will be asked for (bounds the work up front)
 };
 
 class FocusSweepOtf {

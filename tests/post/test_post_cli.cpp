@@ -114,8 +114,8 @@ TEST_CASE("bad input: one-line error naming the file or flag, exit code 2, no ou
       {"psf --bokeh bowl --A 10 --w 1 --T 1 --s 0 --size 11 -o '" + f.dir.file("x") + "'", "must end in .exr"},
       // The generated campaign's finding (scripts/hostile_campaign.py): the OTF's quadrature grows
       // with A·|w|·|f|·T; A = 1e9 ran for hours. Refused up front with the panel count.
-      {"mtf --bokeh bowl --A 1e9 -o '" + f.dir.file("m.json") + "'", "A = 1e+09, |w| = 1, T = 1, |f| = 0.5 and |m| = 0 need 1e+09 quadrature panels"},
-      {"mtf --table1 --A 1e6", "quadrature panels per value (at most 20000)"},
+      {"mtf --bokeh bowl --A 1e9 -o '" + f.dir.file("m.json") + "'", "A = 1e+09, |w| = 1, T = 1, |f| = 0.5 and |m| = 5e+08 need 2e+09 quadrature panels"},
+      {"mtf --table1 --A 1e6", "quadrature panels per value (at most 10000)"},
   };
   for (const auto& c : cases) {
     auto r = sweep::test::run_sweep_bounded(c.args);
