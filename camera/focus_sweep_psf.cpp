@@ -5,6 +5,7 @@
 #include "camera/focus_sweep_psf.h"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include <tbb/parallel_for.h>
@@ -21,6 +22,9 @@ constexpr size_t kMaxChunkBytes = size_t(256) << 20;  // all chunk buffers toget
 // Signed: negative on the far side of focus, where the bokeh is point-reflected (x = (wt − s)u in the
 // paper's Eq. 3). Only non-radial bokehs can tell.
 double signed_bokeh_radius(const PsfParams& p, double t) { return 0.5 * p.A * (p.w * t - p.s); }
+
+// What render_psf may cost, in CPU-seconds estimated before any of it is done (psf_seconds).
+constexpr double kMaxPsfSeconds = 30;
 
 // Adds one instantaneous bokeh (centre c, radius rho pixels, total mass `weight`) into `acc`.
 class StepDepositor {
@@ -162,9 +166,35 @@ std::vector<TimeStep> psf_time_steps(const PsfParams& p) {
   return steps;
 }
 
+// The CPU-seconds render_psf will take, from the pixels the steps' bokehs cover (clipped to the grid
+// as deposit() clips them): about 0.23 µs a pixel for a radial bokeh (the bowl's annuli; the disc's
+// single annulus is cheaper) and 40 ns a point sample for the others (measured on this machine
+// kind: bowl A = 1000 on 513², polygon:5 A = 300 on 513²).
+static double psf_seconds(const PsfParams& p, const std::vector<TimeStep>& steps) {
+  const double ox = p.width / 2, oy = p.height / 2;
+  const double per_pixel = p.bokeh->radially_symmetric() ? 0.23e-6 : 40e-9 * p.supersample * p.supersample;
+  double pixels = 0;
+  for (const TimeStep& st : steps) {
+    double rho = std::abs(signed_bokeh_radius(p, st.t)), cx = p.m.x * st.t, cy = p.m.y * st.t;
+    double nx = std::min(cx + rho + ox + 0.5, double(p.width)) - std::max(cx - rho + ox + 0.5, 0.0) + 1;
+    double ny = std::min(cy + rho + oy + 0.5, double(p.height)) - std::max(cy - rho + oy + 0.5, 0.0) + 1;
+    if (nx > 0 && ny > 0) pixels += nx * ny;
+  }
+  return pixels * per_pixel;
+}
+
 Image render_psf(const PsfParams& p) {
   validate(p);
   auto steps = psf_time_steps(p);
+  // A bokeh of thousands of pixels swept over a large grid (psf --A 5000) would run for hours.
+  if (double secs = psf_seconds(p, steps); secs > kMaxPsfSeconds) {
+    char msg[256];
+    std::snprintf(msg, sizeof msg,
+                  "psf: A = %g, |w| = %g, T = %g on a %dx%d grid (supersample %d) needs about %.3g CPU-seconds "
+                  "(at most %.0f): lower A, w, T, --size or --supersample",
+                  p.A, std::abs(p.w), p.T, p.width, p.height, p.supersample, secs, kMaxPsfSeconds);
+    throw InputError(msg);
+  }
   size_t npx = size_t(p.width) * p.height;
   int chunks = int(std::clamp<size_t>(kMaxChunkBytes / (npx * sizeof(double)), 1, kMaxChunks));
   chunks = std::min<int>(chunks, int(steps.size()));

@@ -154,7 +154,7 @@ def cli_case(rng):
     out = rng.choice(["o.exr", "o.exr", "o.png", "O.EXR", "/dev/full", "nodir/o.exr", ".", "o.txt"])
     cmd = rng.choice(["psf", "convolve", "deconvolve", "noise", "metrics", "mtf"])
     if cmd == "psf":
-        argv = ["psf", "--bokeh", rng.choice(["disc", "bowl", "clipped_bowl", "x"]), "--A", num(), "--size", num(), "-o", out]
+        argv = ["psf", "--bokeh", rng.choice(["disc", "bowl", "clipped_bowl", "polygon:6", "x"]), "--A", num(), "--size", num(), "-o", out]
     elif cmd == "convolve":
         argv = ["convolve", img(), "--psf", img(), "-o", out]
     elif cmd == "deconvolve":
@@ -166,7 +166,8 @@ def cli_case(rng):
         out = None
     else:
         out = rng.choice(["m.json", "/dev/full", "m.txt"])
-        argv = ["mtf", "--bokeh", rng.choice(["disc", "bowl"]), "--A", num(), "-o", out]
+        argv = ["mtf", "--bokeh", rng.choice(["disc", "bowl", "clipped_bowl", "polygon:5", "image:tex.png", "image:lying.png"]),
+                "--A", num(), "--f", rng.choice(["0.1", "0.5", "1e-9", "3"]), "-o", out] + (["--dft"] if rng.random() < 0.2 else [])
     return argv, out
 
 
