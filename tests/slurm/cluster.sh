@@ -99,17 +99,23 @@ port_busy() {
     (exec 3<>"/dev/tcp/127.0.0.1/$1") 2>/dev/null
 }
 
-# Processes started by this cluster's daemons carry SWEEP_SLURM_DIR=DIR in their
-# environment (slurmstepd inherits slurmd's); prints their pids.
-marked_pids() {
+# Pids of every Slurm or munge daemon (and slurmstepd) on the machine.
+daemon_pids() {
     local c p comm
     for c in /proc/[0-9]*/comm; do
         p=${c#/proc/}; p=${p%/comm}
         { read -r comm < "$c"; } 2>/dev/null || continue
         case "$comm" in
-            slurmstepd|slurmd|slurmctld|munged) ;;
-            *) continue ;;
+            slurmstepd|slurmd|slurmctld|munged) echo "$p" ;;
         esac
+    done
+}
+
+# Processes started by this cluster's daemons carry SWEEP_SLURM_DIR=DIR in their
+# environment (slurmstepd inherits slurmd's); prints their pids.
+marked_pids() {
+    local p
+    for p in $(daemon_pids); do
         if grep -qzxF "SWEEP_SLURM_DIR=$dir" "/proc/$p/environ" 2>/dev/null; then
             echo "$p"
         fi
@@ -118,15 +124,10 @@ marked_pids() {
 
 # The SWEEP_SLURM_DIR of every running Sweep test daemon, once each.
 marked_dirs() {
-    local c p comm
-    for c in /proc/[0-9]*/comm; do
-        p=${c#/proc/}; p=${p%/comm}
-        { read -r comm < "$c"; } 2>/dev/null || continue
-        case "$comm" in
-            slurmstepd|slurmd|slurmctld|munged) ;;
-            *) continue ;;
-        esac
-        tr '\0' '\n' < "/proc/$p/environ" 2>/dev/null | sed -n 's/^SWEEP_SLURM_DIR=//p'
+    local p
+    for p in $(daemon_pids); do
+        # A daemon may exit between the listing and the read: not an error.
+        { tr '\0' '\n' < "/proc/$p/environ"; } 2>/dev/null | sed -n 's/^SWEEP_SLURM_DIR=//p' || true
     done | sort -u
 }
 
