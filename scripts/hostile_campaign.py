@@ -25,7 +25,6 @@ import shutil
 import struct
 import sys
 import tempfile
-import zlib
 from concurrent.futures import ThreadPoolExecutor
 
 here = os.path.dirname(os.path.abspath(__file__))
@@ -107,9 +106,7 @@ def textured(scene):
 
 def small_png(w=4, h=4):
     rows = b"".join(b"\0" + b"".join(bytes([(x * 50) % 256, (y * 70) % 256, 100]) for x in range(w)) for y in range(h))
-    ihdr = struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0)
-    chunk = lambda t, d: struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xffffffff)
-    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", zlib.compress(rows)) + chunk(b"IEND", b"")
+    return survey.png_file(w, h, rows)
 
 
 def corrupt(rng, data):
@@ -241,6 +238,8 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--jobs", type=int, default=2)
     a = ap.parse_args()
+    if a.cases < 1 or a.jobs < 1:
+        ap.error("--cases and --jobs must be at least 1")
     sweep = os.path.abspath(a.sweep)
     base = textured(survey.GOOD)
     with ThreadPoolExecutor(a.jobs) as pool:

@@ -34,16 +34,22 @@ BALL = '{"type": "sphere", "center": [0, 0, -2], "radius": 0.5}'
 GREY = '"reflectance": [0.5, 0.5, 0.5]'
 
 
-def png_claiming(w, h):
+def png_file(w, h, raw):
+    """An 8-bit RGB PNG whose header says w x h and whose IDAT holds the deflated `raw` rows."""
     ihdr = struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0)
     chunk = lambda t, d: struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xffffffff)
-    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", zlib.compress(b"\0" * 64)) + chunk(b"IEND", b"")
+    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b"")
+
+
+def png_claiming(w, h):
+    """A PNG header claiming w x h over 64 bytes of data (a header that lies)."""
+    return png_file(w, h, b"\0" * 64)
 
 
 def exr_claiming(sweep, folder, n):
     """A real 8x8 EXR whose data window is rewritten to n x n (the header lies)."""
     path = os.path.join(folder, "small.exr")
-    subprocess.run([sweep, "psf", "--bokeh", "disc", "--A", "4", "--size", "8", "-o", path], capture_output=True)
+    subprocess.run([sweep, "psf", "--bokeh", "disc", "--A", "4", "--size", "8", "-o", path], capture_output=True, cwd=folder)
     data = bytearray(open(path, "rb").read())
     i = data.find(b"dataWindow\0box2i\0") + len(b"dataWindow\0box2i\0") + 4
     data[i:i + 16] = struct.pack("<iiii", 0, 0, n - 1, n - 1)
