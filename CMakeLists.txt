@@ -53,6 +53,8 @@ find_package(CLI11 REQUIRED)
 find_package(Catch2 2 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
+# libpng (libpng-dev): PNG previews encoded by the core, without the OpenImageIO module.
+find_package(PNG REQUIRED)
 pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 # xxHash (libxxhash-dev): the checksums of dataset manifests.
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
@@ -111,7 +113,7 @@ set_property(SOURCE renderer/install_paths.cpp APPEND PROPERTY COMPILE_DEFINITIO
 target_link_libraries(sweep_core
   PUBLIC nlohmann_json::nlohmann_json embree TBB::tbb
   PRIVATE OpenEXR::OpenEXR tinyobjloader::tinyobjloader PkgConfig::FFTW3F ${FFTW3F_THREADS_LIB} PkgConfig::XXHASH
-          Threads::Threads ${CMAKE_DL_LIBS} mvec)  # mvec: glibc's vector logf (renderer/spectrum.cpp)
+          PNG::PNG Threads::Threads ${CMAKE_DL_LIBS} mvec)  # mvec: glibc's vector logf (renderer/spectrum.cpp)
 
 # OpenImageIO (every format but EXR) lives in a module loaded on first use: Debian's OIIO links
 # ~260 shared libraries, which would cost every command most of a second at start-up. The core

@@ -41,7 +41,9 @@ void check_preview(const Opts& o) {
 int run(const Opts& o) {
   check_output_path(o.output);
   check_preview(o);
-  if (!o.no_preview) load_image_module();
+  // A JPEG preview is OpenImageIO's: its module is mapped before the render allocates (a PNG is
+  // encoded by the core).
+  if (!o.no_preview && !o.preview.empty() && !is_png_path(o.preview)) load_image_module();
   if (o.pbrt_colors && !pbrt::is_pbrt_path(o.scene)) throw InputError("--pbrt-colors: only for a .pbrt scene");
   auto scene = load_scene(o.scene, o.sets, o.pbrt_colors);
   RenderOptions ro;

@@ -12,9 +12,12 @@
 #include <atomic>
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <filesystem>
 
 #include <dlfcn.h>
+
+#include <png.h>
 
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfChromaticitiesAttribute.h>
@@ -60,11 +63,18 @@ void require_output_directory(const std::string& path, const std::string& flag) 
     throw InputError(flag + ": cannot write \"" + path + "\": directory does not exist");
 }
 
+std::string lowercase_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+bool is_png_path(const std::string& path) { return lowercase_extension(path) == ".png"; }
+
 void require_output_file(const std::string& path, const std::string& flag, std::initializer_list<const char*> extensions) {
   if (path.empty()) return;
   require_output_directory(path, flag);
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string ext = lowercase_extension(path);
   std::string allowed;
   for (const char* e : extensions) {
     if (ext == e) return;
@@ -333,11 +343,7 @@ const OiioModule& oiio() {
   return m;
 }
 
-bool has_exr_extension(const std::string& path) {
-  std::string e = fs::path(path).extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return e == ".exr";
-}
+bool has_exr_extension(const std::string& path) { return lowercase_extension(path) == ".exr"; }
 
 }  // namespace
 
@@ -493,7 +499,29 @@ std::vector<unsigned char> encode_srgb8(const Image& rgb, float exposure) {
   return px;
 }
 
+// PNG through libpng's simplified API, in memory: the core's own encoder, so a render's preview does
+// not load the OpenImageIO module (~260 libraries: 0.4-0.9 s and ~128 MB per command).
+std::vector<unsigned char> encode_png_rgb8(const std::string& path, int width, int height, const std::vector<unsigned char>& px) {
+  png_image img;
+  std::memset(&img, 0, sizeof img);
+  img.version = PNG_IMAGE_VERSION;
+  img.width = png_uint_32(width);
+  img.height = png_uint_32(height);
+  img.format = PNG_FORMAT_RGB;
+  // The bound libpng itself documents for the encoded size (raw rows plus deflate's worst case),
+  // left uninitialised: a large buffer's untouched pages cost no memory.
+  png_alloc_size_t size = PNG_IMAGE_PNG_SIZE_MAX(img);
+  std::unique_ptr<unsigned char[]> buf(new unsigned char[size]);
+  if (!png_image_write_to_memory(&img, buf.get(), &size, 0, px.data(), 0, nullptr)) {
+    std::string msg = img.message;
+    png_image_free(&img);
+    throw InputError(path + ": cannot write PNG: " + msg);
+  }
+  return std::vector<unsigned char>(buf.get(), buf.get() + size);
+}
+
 std::vector<unsigned char> encode_rgb8(const std::string& path, int width, int height, const std::vector<unsigned char>& px) {
+  if (is_png_path(path)) return encode_png_rgb8(path, width, height, px);
   std::vector<unsigned char> bytes;
   std::string err;
   if (!oiio().encode_rgb8(path.c_str(), width, height, px.data(), &bytes, &err))

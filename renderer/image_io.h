@@ -1,4 +1,5 @@
-// Float images with named channels and header metadata, read and written through OpenImageIO.
+// Float images with named channels and header metadata, read and written through OpenImageIO (EXR
+// through OpenEXR, and PNG writes through libpng, without the OpenImageIO module).
 // Every write goes to a temporary file beside the target and is renamed when complete, so a failed
 // or interrupted command never leaves a partial output under the requested name.
 #pragma once
@@ -42,8 +43,12 @@ Image read_image(const std::string& path);
 // image is 4 GiB; FFT-based post-processing needs several times its input).
 double max_image_gib();
 // Loads the OpenImageIO module now (it is otherwise loaded on first use): a command that will write
-// a PNG preview after a long, memory-hungry render maps its ~260 libraries before it allocates.
+// a JPEG preview after a long, memory-hungry render maps its ~260 libraries before it allocates.
 void load_image_module();
+// The file name's extension in lower case (".exr", ".png"; "" if it has none).
+std::string lowercase_extension(const std::string& path);
+// True if `path` names a PNG: PNG previews are encoded by the core (libpng), without the module.
+bool is_png_path(const std::string& path);
 // "" if every value is finite, else a message naming the first non-finite pixel and channel.
 std::string first_nonfinite_pixel(const Image& img);
 class Params;

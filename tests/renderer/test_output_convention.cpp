@@ -11,10 +11,16 @@
 #include <OpenEXR/ImfIntAttribute.h>
 #include <OpenEXR/ImfStringAttribute.h>
 
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "renderer/image_io.h"
+#include "renderer/install_paths.h"
 #include "tests/support/scenes.h"
 
 using namespace sweep;
@@ -116,4 +122,41 @@ TEST_CASE("EXR and preview are one transaction: a preview that cannot be renamed
   CHECK(slurp(dir + "/out.exr") == before);
   auto entries = std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator());
   CHECK(entries == 2);  // out.exr and the out.png folder: no temporaries left
+}
+
+TEST_CASE("PNG preview: libpng's bytes read back by OpenImageIO are the sRGB encoding exactly, and no module is loaded", "[output][cli]") {
+  std::string dir = temp_dir("png_preview");
+  // Every 8-bit level of the curve and beyond it: 0 to 1.2 linear, plus NaN, inf and a negative.
+  Image rgb(64, 5, {"R", "G", "B"});
+  for (int y = 0; y < rgb.height; ++y)
+    for (int x = 0; x < rgb.width; ++x) {
+      rgb.at(x, y, 0) = float(x + 64 * y) / 266.f;
+      rgb.at(x, y, 1) = float(319 - x - 64 * y) / 266.f;
+      rgb.at(x, y, 2) = x == 0 ? std::numeric_limits<float>::quiet_NaN() : x == 1 ? std::numeric_limits<float>::infinity() : x == 2 ? -1.f : 0.25f;
+    }
+  const std::string module = library_dir() + "/libsweep_oiio.so";
+  write_png_preview(dir + "/p.png", rgb, 0.f);
+  // RTLD_NOLOAD: a handle only if the module is already mapped. This test process has not read an
+  // image yet, so the encoder must have done without it.
+  CHECK(dlopen(module.c_str(), RTLD_NOW | RTLD_NOLOAD) == nullptr);
+  Image back = read_image(dir + "/p.png");
+  REQUIRE(back.width == rgb.width);
+  REQUIRE(back.height == rgb.height);
+  REQUIRE(back.nchannels() == 3);
+  // The sRGB transfer curve written out independently of the library's; non-finite values are 0.
+  auto byte_of = [](float v) {
+    if (!std::isfinite(v)) v = 0;
+    v = std::clamp(v, 0.f, 1.f);
+    double e = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(double(v), 1 / 2.4) - 0.055;
+    return std::lround(e * 255);
+  };
+  int mismatches = 0;
+  for (int y = 0; y < rgb.height; ++y)
+    for (int x = 0; x < rgb.width; ++x)
+      for (int c = 0; c < 3; ++c)
+        if (std::lround(back.at(x, y, c) * 255) != byte_of(rgb.at(x, y, c))) ++mismatches;
+  CHECK(mismatches == 0);
+  // A JPEG preview still goes through the module (and is written at all).
+  write_png_preview(dir + "/p.jpg", rgb, 0.f);
+  CHECK(read_image(dir + "/p.jpg").width == rgb.width);
 }
