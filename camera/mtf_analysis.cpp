@@ -54,6 +54,9 @@ static nlohmann::json dft_comparison(const MtfSetup& st, const FocusSweepOtf& ot
 nlohmann::json mtf_analysis(const MtfSetup& st, const std::string& spec, bool with_dft, std::string* csv) {
   OtfSetup os{st.A, st.w, st.T, st.f, st.angle, st.rho * st.S / 2, 0.5, st.rho * st.M / 2};
   FocusSweepOtf otf(st.bokeh, os);
+  // The speed-axis curves below run out to the closed forms' cut-off, beyond the sub-range's m_max.
+  const double speed_half = std::max(st.M / 2, 0.5 * st.A * std::abs(st.w)) * 1.1;
+  otf.require_affordable(st.f, speed_half);
   Figures fig = measured_figures(otf, st.S, st.M, st.rho, st.n_s, st.n_m);
   nlohmann::json j = {{"bokeh", st.bokeh->describe()}, {"A", st.A}, {"w", st.w}, {"T", st.T}, {"S", st.S},
                       {"M", st.M}, {"f", st.f}, {"f_angle_deg", st.angle * 180 / kPiD}, {"rho", st.rho},
@@ -78,8 +81,7 @@ nlohmann::json mtf_analysis(const MtfSetup& st, const std::string& spec, bool wi
     const int n = 201;
     for (int i = 0; i < n; ++i) {
       // The speed axis out to the closed forms' cut-off Aw/2 (beyond the range M/2 for the disc).
-      double half = std::max(st.M / 2, 0.5 * st.A * std::abs(st.w)) * 1.1;
-      double m = -half + 2 * half * i / (n - 1);
+      double m = -speed_half + 2 * speed_half * i / (n - 1);
       double val = otf.mtf2_paper(s, m);
       auto closed = mtf2_closed_form(st.bokeh->name(), st.A, st.w, st.f, m);
       ms.push_back(m);

@@ -31,13 +31,19 @@ void check_panels(const OtfSetup& p, double m_par, double panels) {
   throw InputError(msg);
 }
 
+// The integrand of normalised_at() oscillates with period 2/(A|w||f|) in t through the bokeh
+// transform and 1/|m_par f| through the phase: at most this many cycles per second.
+double max_frequency(const OtfSetup& p, double f, double m_par) { return (0.5 * p.A * std::abs(p.w) + std::abs(m_par)) * std::abs(f); }
+
+// normalised_at()'s panel count at (f, m_par): a quarter period each.
+double panel_count(const OtfSetup& p, double f, double m_par) { return 4 * p.T * max_frequency(p, f, m_par); }
+
 // The setup, once its largest case (|f| and |m_par| at their maxima) is known to be affordable:
 // before the transform tables are sized from it.
 const OtfSetup& checked(const OtfSetup& s) {
   OtfSetup at_max = s;
   at_max.f = max_f(s);
-  // The panel count of normalised_at() at the largest |f| and |m_par|.
-  check_panels(at_max, s.m_max, 4 * s.T * (0.5 * s.A * std::abs(s.w) + s.m_max) * at_max.f);
+  check_panels(at_max, s.m_max, panel_count(s, at_max.f, s.m_max));
   return s;
 }
 
@@ -46,18 +52,23 @@ const OtfSetup& checked(const OtfSetup& s) {
 FocusSweepOtf::FocusSweepOtf(std::shared_ptr<const Bokeh> b, const OtfSetup& setup)
     : bokeh_(std::move(b)), setup_(checked(setup)), transform_(*bokeh_, setup.angle, max_radius(setup) * max_f(setup) + 0.1) {}
 
+void FocusSweepOtf::require_affordable(double f, double m_par) const {
+  OtfSetup p = setup_;
+  p.f = f;
+  check_panels(p, m_par, panel_count(p, f, m_par));
+}
+
 double FocusSweepOtf::volume() const { return setup_.T * bokeh_->efficiency() * kPiD * setup_.A * setup_.A / 4; }
 
 std::complex<double> FocusSweepOtf::normalised_at(double f, double s, double m_par) const {
   OtfSetup p = setup_;
   p.f = f;
   double a = -p.T / 2, b = p.T / 2;
-  // The integrand oscillates with period 2/(A|w||f|) in t through the bokeh transform and 1/|m_par f|
-  // through the phase; 8-point Gauss-Legendre panels of a quarter period keep the quadrature error
-  // far below 1e-9. |wt − s| has a kink at t = s/w: a panel boundary.
-  double freq = 0.5 * p.A * std::abs(p.w) * p.f + std::abs(m_par) * p.f;  // cycles per second, at most
+  // 8-point Gauss-Legendre panels of a quarter period keep the quadrature error far below 1e-9.
+  // |wt − s| has a kink at t = s/w: a panel boundary.
+  double freq = max_frequency(p, f, m_par);
   double panel = freq > 0 ? 0.25 / freq : p.T;
-  check_panels(p, m_par, p.T / panel);
+  check_panels(p, m_par, panel_count(p, f, m_par));
   std::vector<double> breaks{a};
   if (p.w != 0 && s / p.w > a && s / p.w < b) breaks.push_back(s / p.w);
   breaks.push_back(b);

@@ -36,6 +36,9 @@ class FocusSweepOtf {
   std::complex<double> normalised(double s, double m_par) const { return normalised_at(setup_.f, s, m_par); }
   // At another |f| along the same direction (|f| <= max(f, f_max)).
   std::complex<double> normalised_at(double f, double s, double m_par) const;
+  // Throws, up front, the one-line InputError normalised_at(f, ·, m_par) would throw part-way
+  // through an analysis: for a caller whose |m_par| at some |f| goes beyond the setup's m_max.
+  void require_affordable(double f, double m_par) const;
   double volume() const;  // T·η·πA²/4
   double mtf2_paper(double s, double m_par) const { return std::norm(volume() * normalised(s, m_par)); }
   const OtfSetup& setup() const { return setup_; }

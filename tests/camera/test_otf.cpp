@@ -251,3 +251,27 @@ TEST_CASE("non-radial bokehs: pixel PSF transform agrees with the Fourier-slice 
   std::complex<double> dft_other = pixel_psf_transform(other, fx, fy) / (sinc(kPiD * fx) * sinc(kPiD * fy));
   CHECK(std::abs(dft_other - cont) > 4 * 5e-3 * std::abs(cont));
 }
+
+TEST_CASE("require_affordable refuses up front exactly what normalised_at would refuse part-way, in the same words", "[otf][input]") {
+  // The hostile campaign's leftover: `sweep mtf --bokeh disc --f 0.5 --A 5500` passed the setup's
+  // check (m_max = the sub-range's M/2) and failed seconds later on the speed-axis curves, which run
+  // to 1.1·A|w|/2 = 3025 px/s. 4·T·(A|w|/2 + |m|)·|f| panels: 1.16e4 there, 9500 at |m| = 2000.
+  std::shared_ptr<const Bokeh> disc = make_bokeh_from_spec("disc");
+  FocusSweepOtf otf(disc, {5500, 1, 1, 0.5, 0, 0.5, 0.5, 100});
+  auto message = [](auto&& f) -> std::string {
+    try {
+      f();
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string up_front = message([&] { otf.require_affordable(0.5, 3025); });
+  CHECK(up_front.find("need 1.16e+04 quadrature panels per value (at most 10000)") != std::string::npos);
+  CHECK(up_front == message([&] { (void)otf.normalised_at(0.5, 0, 3025); }));
+  CHECK(message([&] { otf.require_affordable(0.5, 2000); }).empty());
+  CHECK(message([&] { (void)otf.normalised_at(0.5, 0, 2000); }).empty());
+  // The sign of f does not matter: |f| sets the oscillation.
+  CHECK_FALSE(message([&] { otf.require_affordable(-0.5, 3025); }).empty());
+  CHECK_FALSE(message([&] { (void)otf.normalised_at(-0.5, 0, 3025); }).empty());
+}

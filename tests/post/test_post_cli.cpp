@@ -116,6 +116,8 @@ TEST_CASE("bad input: one-line error naming the file or flag, exit code 2, no ou
       // with A·|w|·|f|·T; A = 1e9 ran for hours. Refused up front with the panel count.
       {"mtf --bokeh bowl --A 1e9 -o '" + f.dir.file("m.json") + "'", "A = 1e+09, |w| = 1, T = 1, |f| = 0.5 and |m| = 5e+08 need 2e+09 quadrature panels"},
       {"mtf --table1 --A 1e6", "quadrature panels per value (at most 10000)"},
+      // The speed-axis curves reach 1.1·A|w|/2, beyond the sub-range the setup is checked for.
+      {"mtf --bokeh disc --f 0.5 --A 5500 -o '" + f.dir.file("m.json") + "'", "|m| = 3025 need 1.16e+04 quadrature panels"},
       // The same campaign: a PSF's cost grows with the bokeh's area times its steps (A³ until it
       // fills the grid); psf --A 5000 and mtf --dft at A = 5000 ran past 120 s.
       {"psf --bokeh bowl --A 5000 --size 513 -o '" + f.dir.file("p.exr") + "'", "CPU-seconds (at most 30)"},
