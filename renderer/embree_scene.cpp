@@ -17,6 +17,45 @@ void set_embree_thread_flags() {
   _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
 }
 
+namespace {
+
+// A scene build runs Embree's TBB tasks: an exception thrown from the error callback in the middle
+// of one unwinds through Embree's own frames and destroys a task group that was never waited for,
+// and TBB then calls std::terminate (an address-space limit just big enough to start the process
+// ended in "terminate called without an active exception", exit 134). During a commit the callback
+// only records the error; commit() throws it once Embree has returned and cleaned up.
+struct DeferredError {
+  bool active = false;
+  RTCError code = RTC_ERROR_NONE;
+  std::string message;
+};
+thread_local DeferredError deferred;
+
+[[noreturn]] void throw_embree_error(RTCError code, const std::string& message) {
+  // Out of memory is the input's size (a mesh too big for the memory there is): the CLI's
+  // one-line exit-2 "not enough memory" path, like any other failed allocation.
+  if (code == RTC_ERROR_OUT_OF_MEMORY) throw std::bad_alloc();
+  // Embree's worker threads could not be started (no room for their stacks under an address-space
+  // limit): the same shortage, though Embree reports it as an unknown error with this text.
+  if (message.find("pthread_create has failed") != std::string::npos) throw std::bad_alloc();
+  throw std::runtime_error("Embree: " + message);
+}
+
+// Commits `scene`; on failure throws, leaving *scene null. A scene whose build failed is never
+// released: rtcReleaseScene on it runs into the same broken task state and terminates, so it is
+// leaked (once, on a path that ends the command with "not enough memory").
+void commit(RTCScene* scene) {
+  deferred = DeferredError{true, RTC_ERROR_NONE, ""};
+  rtcCommitScene(*scene);
+  DeferredError e = deferred;
+  deferred = DeferredError{};
+  if (e.code == RTC_ERROR_NONE) return;
+  *scene = nullptr;
+  throw_embree_error(e.code, e.message);
+}
+
+}  // namespace
+
 RTCDevice embree_device() {
   static RTCDevice device = [] {
     RTCDevice d = rtcNewDevice(nullptr);
@@ -29,10 +68,10 @@ RTCDevice embree_device() {
       throw std::runtime_error("cannot create the Embree device (error " + std::to_string(int(code)) + ")");
     }
     rtcSetDeviceErrorFunction(d, [](void*, RTCError code, const char* str) {
-      // Out of memory is the input's size (a mesh too big for the memory there is): the CLI's
-      // one-line exit-2 "not enough memory" path, like any other failed allocation.
-      if (code == RTC_ERROR_OUT_OF_MEMORY) throw std::bad_alloc();
-      if (code != RTC_ERROR_NONE) throw std::runtime_error(std::string("Embree: ") + (str ? str : "error"));
+      if (code == RTC_ERROR_NONE) return;
+      const std::string message = str ? str : "error";
+      if (!deferred.active) throw_embree_error(code, message);
+      if (deferred.code == RTC_ERROR_NONE) deferred.code = code, deferred.message = message;  // the first error
     }, nullptr);
     return d;
   }();
@@ -58,7 +97,7 @@ void EmbreeScene::build(const std::vector<SceneObject>& objects) {
       RTCGeometry sg = o.shape->make_geometry(dev);
       rtcAttachGeometry(proto, sg);
       rtcReleaseGeometry(sg);
-      rtcCommitScene(proto);
+      commit(&proto);
       prototypes_.push_back(proto);
       g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_INSTANCE);
       rtcSetGeometryInstancedScene(g, proto);
@@ -73,7 +112,7 @@ void EmbreeScene::build(const std::vector<SceneObject>& objects) {
     if (geom_to_object_.size() <= id) geom_to_object_.resize(id + 1, -1);
     geom_to_object_[id] = o.index;
   }
-  rtcCommitScene(scene_);
+  commit(&scene_);
 }
 
 bool EmbreeScene::intersect(const Ray& r, SurfaceHit& h) const {

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <ctime>
 #include <mutex>
+#include <system_error>
 #include <thread>
 
 #include <tbb/blocked_range.h>
@@ -44,12 +45,18 @@ RenderResult render(const Scene& scene, const RenderOptions& opts) {
   std::atomic<bool> finished{false};
   std::thread monitor;
   if (opts.progress) {
-    monitor = std::thread([&] {
-      while (!finished.load()) {
-        opts.progress(double(tiles_done.load()) / n_tiles);
-        for (int i = 0; i < 10 && !finished.load(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      }
-    });
+    try {
+      monitor = std::thread([&] {
+        while (!finished.load()) {
+          opts.progress(double(tiles_done.load()) / n_tiles);
+          for (int i = 0; i < 10 && !finished.load(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+      });
+    } catch (const std::system_error& e) {
+      // No room for the thread's stack (an address-space limit): memory, as any allocation.
+      if (e.code() == std::errc::resource_unavailable_try_again || e.code() == std::errc::not_enough_memory) throw std::bad_alloc();
+      throw;
+    }
   }
   // Stops and joins the monitor however the render ends: an exception from a worker (an
   // allocation, a plugin) must reach the caller, not std::terminate on a joinable thread.

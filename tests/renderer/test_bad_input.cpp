@@ -235,32 +235,39 @@ TEST_CASE("too little memory for the process: exit 0, or one line 'not enough me
   // every run either succeeds or says so in one line (Embree's device, TBB's arenas and the OIIO
   // module each fail to map at some limit; each once ended in "internal error", exit 1). Where the
   // limits fall depends on the machine's thread count, so the ladder is fine-grained and the test
-  // only requires that some rung fails cleanly and some rung succeeds.
+  // only requires that some rung fails cleanly and some rung succeeds, for each preview: a PNG
+  // (libpng, in the core: the process fits in ~200 MiB) and a JPEG (the OIIO module: ~450 MiB).
   if (kAddressSanitizer) {
     WARN("skipped: AddressSanitizer needs terabytes of address space");
     return;
   }
   std::string dir = temp_dir("lowmem");
   std::ofstream(dir + "/scene.json") << kGood;
-  int failed = 0, succeeded = 0;
-  for (int mib = 320; mib <= 1280; mib += 64) {
-    auto r = run_sweep("render " + dir + "/scene.json -o " + dir + "/out.exr --quiet --threads 2", "prlimit --as=" + std::to_string(size_t(mib) << 20) + " -- ");
-    INFO(mib << " MiB: exit " << r.exit_code << ", stderr: " << r.err);
-    if (r.err.find("error while loading shared libraries") != std::string::npos) continue;  // ld.so, before main()
-    if (r.exit_code == 0) {
-      ++succeeded;
-      std::filesystem::remove(dir + "/out.exr");
-      std::filesystem::remove(dir + "/out.png");
-      continue;
+  for (const std::string preview : {"png", "jpg"}) {
+    int failed = 0, succeeded = 0;
+    // 8 MiB rungs where the PNG run's libraries, Embree's threads and its scene build come to fit
+    // (a limit of 192 MiB once caught an Embree build failing into std::terminate, exit 134).
+    for (int mib = preview == "png" ? 64 : 320; mib <= 1280; mib += preview == "png" && mib < 512 ? 8 : 64) {
+      auto r = run_sweep("render " + dir + "/scene.json -o " + dir + "/out.exr --preview " + dir + "/out." + preview + " --quiet --threads 2",
+                         "prlimit --as=" + std::to_string(size_t(mib) << 20) + " -- ");
+      INFO(preview << " preview, " << mib << " MiB: exit " << r.exit_code << ", stderr: " << r.err);
+      if (r.err.find("error while loading shared libraries") != std::string::npos) continue;  // ld.so, before main()
+      if (r.exit_code == 0) {
+        ++succeeded;
+        std::filesystem::remove(dir + "/out.exr");
+        std::filesystem::remove(dir + "/out." + preview);
+        continue;
+      }
+      ++failed;
+      CHECK(r.exit_code == 2);
+      CHECK(r.err.find("not enough memory") != std::string::npos);
+      CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+      int files = 0;
+      for (auto& e : std::filesystem::directory_iterator(dir)) files += e.path().filename() != "scene.json";
+      CHECK(files == 0);
     }
-    ++failed;
-    CHECK(r.exit_code == 2);
-    CHECK(r.err.find("not enough memory") != std::string::npos);
-    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
-    int files = 0;
-    for (auto& e : std::filesystem::directory_iterator(dir)) files += e.path().filename() != "scene.json";
-    CHECK(files == 0);
+    INFO(preview << " preview");
+    CHECK(failed > 0);
+    CHECK(succeeded > 0);
   }
-  CHECK(failed > 0);
-  CHECK(succeeded > 0);
 }
