@@ -1,6 +1,7 @@
 // The `sweep` CLI: every subcommand comes from the command registry (cli/command.h).
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -106,6 +107,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "sweep: error: not enough memory for this input\n");
     return kExitBadInput;
   } catch (const std::exception& e) {
+    // TBB reports a worker thread it could not start (no address space for its stack) as a
+    // runtime_error of this text, from whichever parallel loop first needed it: the same shortage.
+    if (std::strstr(e.what(), "pthread_create has failed")) {
+      std::fprintf(stderr, "sweep: error: not enough memory for this input\n");
+      return kExitBadInput;
+    }
     std::fprintf(stderr, "sweep: internal error: %s\n", printable_line(e.what()).c_str());
     return kExitInternal;
   }

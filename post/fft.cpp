@@ -1,11 +1,15 @@
 #include "post/fft.h"
 
 #include <fftw3.h>
+#include <sys/mman.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <new>
 #include <thread>
@@ -22,6 +26,45 @@ int resolved_threads() {
   return n;
 }
 
+// FFTW's parallel loops, run on TBB's pool instead of FFTW's own, whose pthread_create result is
+// never checked: under an address-space limit a worker that could not start was waited for forever
+// (`sweep convolve` hung at ~200 MiB). TBB reports a worker it cannot start by throwing; the
+// exception must not unwind through FFTW's C frames, and the transform must still be whole, so any
+// job that did not finish runs here, inline. (std::thread per job would also do, but starting
+// threads made a 2048² deconvolution 15-25 % slower; TBB's pool is already warm.)
+void parallel_loop(void* (*work)(char*), char* jobdata, size_t elsize, int njobs, void*) noexcept {
+  std::unique_ptr<std::atomic<bool>[]> done(new (std::nothrow) std::atomic<bool>[size_t(std::max(njobs, 0))]());
+  if (!done) {  // not even a few bytes to spare: run the jobs one after another
+    for (int i = 0; i < njobs; ++i) work(jobdata + elsize * size_t(i));
+    return;
+  }
+  auto run = [&](int i) {
+    work(jobdata + elsize * size_t(i));
+    done[size_t(i)].store(true, std::memory_order_release);
+  };
+  try {
+    tbb::parallel_for(0, njobs, run, tbb::simple_partitioner());
+  } catch (...) {
+    // parallel_for has waited for every job it started, so none is still running.
+    for (int i = 0; i < njobs; ++i)
+      if (!done[size_t(i)].load(std::memory_order_acquire)) run(i);
+  }
+}
+
+// FFTW aborts the process when one of its own allocations fails (its malloc asserts: exit 134 at a
+// 68-80 MiB address-space limit for a 512² convolution, 216 MiB for 2048²). Planning and buffered
+// plans allocate a few MiB at most (measured: ~3 MiB for 512², in 0.5 MiB row buffers), so before
+// handing control to FFTW we check that the address space holds 16 MiB more (planning) or the
+// array once more plus 16 MiB (execution), and report 'not enough memory' ourselves when it does
+// not. mmap, not malloc: a probe through malloc would move
+// glibc's mmap threshold and change how every later allocation is served.
+void require_fftw_headroom(size_t array_bytes) {
+  size_t bytes = array_bytes + (size_t(16) << 20);
+  void* p = mmap(nullptr, bytes, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+  if (p == MAP_FAILED) throw std::bad_alloc();
+  munmap(p, bytes);
+}
+
 // Plans are kept for the life of the process: a handful of sizes is all any command uses, and
 // keeping them makes repeated transforms (Richardson-Lucy, per-channel loops) plan-free.
 struct PlanCache {
@@ -34,6 +77,7 @@ struct PlanCache {
     std::lock_guard<std::mutex> lock(mutex);
     if (!threads_initialised) {
       fftwf_init_threads();
+      fftwf_threads_set_callback(parallel_loop, nullptr);
       // Our mutex only orders our own planning; this also protects FFTW's planner from any other
       // code in the process that plans without taking it.
       fftwf_make_planner_thread_safe();
@@ -46,6 +90,14 @@ struct PlanCache {
     size_t nreal = size_t(w) * h, ncomplex = size_t(h) * (w / 2 + 1);
     float* r = fftwf_alloc_real(nreal);
     fftwf_complex* c = fftwf_alloc_complex(ncomplex);
+    try {
+      if (!r || !c) throw std::bad_alloc();
+      require_fftw_headroom(0);  // the planner's own tables and plans
+    } catch (...) {
+      fftwf_free(r);
+      fftwf_free(c);
+      throw;
+    }
     fftwf_plan_with_nthreads(nthreads);
     fftwf_plan p = forward ? fftwf_plan_dft_r2c_2d(h, w, r, c, FFTW_ESTIMATE)
                            : fftwf_plan_dft_c2r_2d(h, w, c, r, FFTW_ESTIMATE);
@@ -104,6 +156,7 @@ Spectrum forward_fft(const Plane& p) {
   AlignedReal in(p.size());
   std::memcpy(in.p, p.px.data(), p.size() * sizeof(float));
   fftwf_plan plan = plan_cache().get(p.width, p.height, true);
+  require_fftw_headroom(s.bins.size() * sizeof(Complex));
   fftwf_execute_dft_r2c(plan, in.p, reinterpret_cast<fftwf_complex*>(s.bins.data()));
   return s;
 }
@@ -111,6 +164,7 @@ Spectrum forward_fft(const Plane& p) {
 Plane inverse_fft(Spectrum s) {
   AlignedReal out(size_t(s.width) * s.height);
   fftwf_plan plan = plan_cache().get(s.width, s.height, false);
+  require_fftw_headroom(s.bins.size() * sizeof(Complex));
   fftwf_execute_dft_c2r(plan, reinterpret_cast<fftwf_complex*>(s.bins.data()), out.p);
   Plane p(s.width, s.height);
   const float scale = 1.f / float(size_t(s.width) * s.height);

@@ -263,6 +263,8 @@ Image read_exr(const std::string& path) {
       }
     }
     return img;
+  } catch (const std::bad_alloc&) {
+    throw;  // not the file's fault: the CLI reports it as 'not enough memory'
   } catch (const std::exception& e) {
     throw InputError(path + ": cannot read EXR: " + e.what());
   }
@@ -392,6 +394,8 @@ Image read_scene_image(Params& p, const std::string& key) {
   Image img;
   try {
     img = read_image(file);
+  } catch (const std::bad_alloc&) {
+    throw;
   } catch (const std::exception& e) {  // InputError or a codec's own exception: name scene and key
     std::string msg = e.what();
     for (auto& c : msg) if (c == '\n' || c == '\r') c = ' ';
@@ -453,6 +457,8 @@ void write_exr_contents(const std::string& temp, const Image& img, PixelType typ
     Imf::OutputFile file(temp.c_str(), header);
     file.setFrameBuffer(fb);
     file.writePixels(img.height);
+  } catch (const std::bad_alloc&) {
+    throw;
   } catch (const std::exception& e) {
     // OpenEXR's message names the file it opened, the temporary: name the user's file instead.
     std::string why = e.what();

@@ -133,3 +133,47 @@ TEST_CASE("bad input: one-line error naming the file or flag, exit code 2, no ou
     CHECK(!fs::exists(out));
   }
 }
+
+TEST_CASE("too little memory for convolve and deconvolve: exit 0, or one line 'not enough memory' and exit 2, nothing written, no hang", "[post][cli]") {
+  // FFTW neither checks that its pool's threads started (a 512² convolution once waited forever
+  // for one that had not, at ~200 MiB) nor survives a failed allocation of its own (it asserts:
+  // exit 134 at 68-80 MiB). The ladder steps 4 MiB from where the libraries load to where every
+  // command fits, so each rung lands somewhere in planning, threading or execution; every run must
+  // finish within the time limit and either succeed or say so.
+  if (sweep::test::kAddressSanitizer) {
+    WARN("skipped: AddressSanitizer needs terabytes of address space");
+    return;
+  }
+  post::test::TempDir dir;
+  const std::string image = dir.file("image.exr"), psf = dir.file("psf.exr"), out = dir.file("out.exr");
+  Image img(512, 512, {"B", "G", "R"});
+  Plane p = post::test::natural_like_image(512, 512, 5);
+  for (int c = 0; c < 3; ++c) img.set_plane(c, p.px);
+  write_exr(image, img);
+  Plane k = post::test::disc_psf(10.0);
+  Image kimg(k.width, k.height, {"Y"});
+  kimg.data = k.px;
+  write_exr(psf, kimg);
+  const std::string inputs = " '" + image + "' --psf '" + psf + "' -o '" + out + "' --threads 2";
+  for (const std::string cmd : {"convolve --boundary periodic", "deconvolve --noise-sigma 0.01", "deconvolve --method rl --iterations 3"}) {
+    int failed = 0, succeeded = 0;
+    for (int mib = 64; mib <= 224; mib += 4) {
+      auto r = sweep::test::run_sweep(cmd + inputs, "timeout -s KILL 20 prlimit --as=" + std::to_string(size_t(mib) << 20) + " -- ");
+      INFO(cmd << ", " << mib << " MiB: exit " << r.exit_code << " after " << r.seconds << " s, stderr: " << r.err);
+      if (r.err.find("error while loading shared libraries") != std::string::npos) continue;  // ld.so, before main()
+      if (r.exit_code == 0) {
+        ++succeeded;
+        fs::remove(out);
+        continue;
+      }
+      ++failed;
+      CHECK(r.exit_code == 2);  // not 134 (abort) nor 137 (killed by the time limit)
+      CHECK(r.err.find("not enough memory") != std::string::npos);
+      CHECK(count_lines(r.err) == 1);
+      CHECK(!fs::exists(out));
+    }
+    INFO(cmd);
+    CHECK(failed > 0);
+    CHECK(succeeded > 0);
+  }
+}
