@@ -71,6 +71,11 @@ std::string lowercase_extension(const std::string& path) {
 
 bool is_png_path(const std::string& path) { return lowercase_extension(path) == ".png"; }
 
+bool stores_linear_values(const std::string& path) {
+  const std::string ext = lowercase_extension(path);
+  return ext == ".exr" || ext == ".hdr" || ext == ".pfm";
+}
+
 void require_output_file(const std::string& path, const std::string& flag, std::initializer_list<const char*> extensions) {
   if (path.empty()) return;
   require_output_directory(path, flag);

@@ -49,6 +49,9 @@ void load_image_module();
 std::string lowercase_extension(const std::string& path);
 // True if `path` names a PNG: PNG previews are encoded by the core (libpng), without the module.
 bool is_png_path(const std::string& path);
+// True for the formats that store linear values (EXR, HDR, PFM): an image texture's default
+// encoding, in Sweep's scenes and in pbrt-v4's (where every other format is taken as sRGB).
+bool stores_linear_values(const std::string& path);
 // "" if every value is finite, else a message naming the first non-finite pixel and channel.
 std::string first_nonfinite_pixel(const Image& img);
 class Params;

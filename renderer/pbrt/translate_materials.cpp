@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "renderer/error.h"
+#include "renderer/image_io.h"
 #include "renderer/input_file.h"
 #include "renderer/pbrt/lexer.h"
 #include "renderer/pbrt/translate_internal.h"
@@ -321,10 +322,7 @@ void translate_texture(Args& a, TextureTable& tex, const ImportOptions& o) {
   } else if (cls == "imagemap") {
     std::string file = a.get_string("filename", "");
     if (file.empty()) a.fail("filename", "imagemap needs a filename");
-    std::string ext = fs::path(file).extension().string();
-    for (auto& c : ext) c = char(std::tolower(c));
-    bool linear_default = ext == ".exr" || ext == ".hdr" || ext == ".pfm";
-    std::string enc = a.get_string("encoding", linear_default ? "linear" : "sRGB");
+    std::string enc = a.get_string("encoding", stores_linear_values(file) ? "linear" : "sRGB");
     json t = {{"texture", "image"}, {"file", output_path(d.folder, file, o)}};
     if (enc == "sRGB") t["encoding"] = "srgb";
     else if (enc == "linear") t["encoding"] = "linear";

@@ -7,7 +7,6 @@
 // two-channel image is grey. Each texel's RGB is upsampled to a sigmoid spectrum once at load
 // (reflectances clamped to [0,1]; unbounded values scaled as make_rgb_unbounded does), and the
 // four nearest texels' spectra are blended at the sampled wavelengths.
-#include <filesystem>
 
 #include "renderer/color.h"
 #include "renderer/image_io.h"
@@ -100,10 +99,7 @@ class ImageTexture final : public SpectrumTexture {
 TextureRegistry::Registration reg("image", [](Params& p, SpectrumKind kind) -> std::unique_ptr<SpectrumTexture> {
   if (kind == SpectrumKind::Illuminant) p.fail("texture", "image textures are for material parameters, not emission");
   std::string file = p.get_file("file");
-  std::string ext = std::filesystem::path(file).extension().string();
-  for (auto& c : ext) c = char(std::tolower(c));
-  bool linear_default = ext == ".exr" || ext == ".hdr" || ext == ".pfm";
-  bool srgb = p.get_enum("encoding", {"srgb", "linear"}, linear_default ? "linear" : "srgb") == "srgb";
+  bool srgb = p.get_enum("encoding", {"srgb", "linear"}, stores_linear_values(file) ? "linear" : "srgb") == "srgb";
   std::string wrap = p.get_enum("wrap", {"repeat", "clamp", "mirror"}, "repeat");
   float scale = p.get_float("scale", 1.0, Range::non_negative());
   Image img = read_scene_image(p, "file");
