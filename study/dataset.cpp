@@ -422,11 +422,11 @@ RenderShardResult render_dataset(const std::string& ds, const RenderShardOptions
       const PlannedItem& it = *todo[k];
       const std::string final_dir = items_dir + "/" + item_name(it.id);
       const std::string mpath = manifest_path(d, it.shard);
+      std::string tmp;
       try {
         struct stat st{};
         bool adopted = false, rendered = false;
         double seconds = 0, rcpu = 0;
-        std::string tmp;
         if (::stat(final_dir.c_str(), &st) != 0) {
           // Render into a temporary folder, renamed into place only when every file is complete.
           tmp = items_dir + "/.tmp-" + item_name(it.id) + "-" + host + "-" + std::to_string(::getpid()) + "-" + std::to_string(k);
@@ -471,6 +471,13 @@ RenderShardResult render_dataset(const std::string& ds, const RenderShardOptions
           opts.progress(buf);
         }
       } catch (...) {
+        // A failed item leaves nothing behind: its half-written folder goes now rather than at
+        // the next run on this host (a run elsewhere could not tell that its process is gone).
+        // After the rename the folder is complete and tmp no longer exists.
+        if (!tmp.empty()) {
+          std::error_code ec;
+          fs::remove_all(tmp, ec);
+        }
         std::lock_guard<std::mutex> g(mu);
         if (!error) error = std::current_exception();
         return;

@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -187,6 +188,39 @@ TEST_CASE("dataset: a lost manifest line is adopted, duplicate workers never cor
   fs::resize_file(victim, 10);
   auto s2 = test::run_sweep("dataset status " + ds);
   CHECK(s2.out.find("3 of 4 items done") != std::string::npos);  // now corrupt by size
+}
+
+TEST_CASE("dataset: an item that runs out of memory fails in one line and leaves no temporary folder", "[dataset]") {
+  // Address-space limits around where the fish scene's render fits (its PNG textures load the
+  // OpenImageIO module, ~0.9 GiB in all): a run that fails part-way through an item, after some of
+  // its files are written, once left its .tmp- folder for the next run on the same host to find.
+  if (test::kAddressSanitizer) {
+    WARN("skipped: AddressSanitizer needs terabytes of address space");
+    return;
+  }
+  const std::string dir = test::temp_dir("dataset_lowmem");
+  const std::string spec = write_spec(dir, 1);
+  REQUIRE(run("dataset plan " + spec + " -o " + dir + "/plan") == 0);
+  int failed = 0, succeeded = 0;
+  for (int mib = 768; mib <= 1280; mib += 32) {
+    const std::string ds = dir + "/ds" + std::to_string(mib);
+    fs::copy(dir + "/plan", ds, fs::copy_options::recursive);
+    auto r = test::run_sweep("dataset render " + ds + " --quiet --threads 2", "timeout -s KILL 120 prlimit --as=" + std::to_string(size_t(mib) << 20) + " -- ");
+    INFO(mib << " MiB: exit " << r.exit_code << ", stderr: " << r.err);
+    CHECK(no_temporaries(ds));
+    if (r.exit_code == 0) {
+      ++succeeded;
+      CHECK(run("dataset verify " + ds) == 0);
+      break;  // every larger limit succeeds too
+    }
+    ++failed;
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("not enough memory") != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK(manifest_files(ds).empty());
+  }
+  CHECK(failed > 0);
+  CHECK(succeeded > 0);
 }
 
 TEST_CASE("dataset: labels, PSFs and exact ids of an item", "[dataset][slow_sanitized]") {
