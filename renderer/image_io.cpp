@@ -3,6 +3,7 @@
 
 #include <fcntl.h>
 #include <sys/mman.h>
+#include <sys/syscall.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -90,28 +91,57 @@ void require_output_file(const std::string& path, const std::string& flag, std::
 
 namespace {
 
-// The open temporaries, in fixed slots a signal handler can read without allocating.
+// The open temporaries, in fixed slots a signal handler can read without allocating: files, and
+// flat folders (a dataset item being rendered) that go with the files in them.
 constexpr int kTempSlots = 64;
 char g_temp_path[kTempSlots][4096];
+bool g_temp_is_folder[kTempSlots];
 std::atomic<bool> g_temp_used[kTempSlots];
 
-int claim_temp_slot(const std::string& p) {
+int claim_temp_slot(const std::string& p, bool folder = false) {
   if (p.size() >= sizeof g_temp_path[0]) return -1;
   for (int i = 0; i < kTempSlots; ++i) {
     bool expected = false;
     if (g_temp_used[i].compare_exchange_strong(expected, true)) {
       std::memcpy(g_temp_path[i], p.c_str(), p.size() + 1);
+      g_temp_is_folder[i] = folder;
       return i;
     }
   }
   return -1;  // more than 64 at once: that one is not cleaned on a signal
 }
 
+// Unlinks the files in `path`, then the folder, with async-signal-safe calls only (getdents64
+// into a static buffer: opendir allocates).
+// A worker thread may add a file between the listing and the rmdir: a few passes.
+void remove_flat_folder_in_handler(const char* path) {
+  static char buf[8192];
+  for (int pass = 0; pass < 3; ++pass) {
+    int fd = ::open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) return;
+    for (long n; (n = ::syscall(SYS_getdents64, fd, buf, sizeof buf)) > 0;) {
+      for (long off = 0; off < n;) {
+        // struct linux_dirent64: ino (8), off (8), reclen (2), type (1), name.
+        unsigned short reclen;
+        std::memcpy(&reclen, buf + off + 16, sizeof reclen);
+        const char* name = buf + off + 19;
+        if (std::strcmp(name, ".") != 0 && std::strcmp(name, "..") != 0) ::unlinkat(fd, name, 0);
+        off += reclen;
+      }
+    }
+    ::close(fd);
+    if (::rmdir(path) == 0) return;
+  }
+}
+
 extern "C" void on_terminating_signal(int sig) {
   for (int i = 0; i < kTempSlots; ++i)
-    if (g_temp_used[i].load()) ::unlink(g_temp_path[i]);
-  const char* msg = sig == SIGINT ? "sweep: interrupted (SIGINT); no output written\n"
-                                  : "sweep: terminated (SIGTERM); no output written\n";
+    if (g_temp_used[i].load()) {
+      if (g_temp_is_folder[i]) remove_flat_folder_in_handler(g_temp_path[i]);
+      else ::unlink(g_temp_path[i]);
+    }
+  const char* msg = sig == SIGINT ? "sweep: interrupted (SIGINT); unfinished output removed\n"
+                                  : "sweep: terminated (SIGTERM); unfinished output removed\n";
   ssize_t ignored = ::write(STDERR_FILENO, msg, std::strlen(msg));
   (void)ignored;
   ::_exit(128 + sig);
@@ -125,6 +155,27 @@ void remove_temporaries_on_signals() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+}
+
+TemporaryFolder::TemporaryFolder(std::string path) : path_(std::move(path)) {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+  fs::create_directories(path_);
+  slot_ = claim_temp_slot(path_, true);
+}
+
+TemporaryFolder::~TemporaryFolder() {
+  if (!kept_) {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  if (slot_ >= 0) g_temp_used[slot_] = false;
+}
+
+void TemporaryFolder::keep() {
+  kept_ = true;
+  if (slot_ >= 0) g_temp_used[slot_] = false;
+  slot_ = -1;
 }
 
 AtomicOutput::AtomicOutput(std::string final_path) : final_(std::move(final_path)) {

@@ -93,10 +93,29 @@ void require_output_directory(const std::string& path, const std::string& flag);
 // The message names the flag, the path and the extensions allowed. An empty path passes.
 void require_output_file(const std::string& path, const std::string& flag, std::initializer_list<const char*> extensions);
 
-// SIGINT and SIGTERM remove every AtomicOutput temporary still open, print one line and exit
-// 130 / 143, so an interrupted command leaves neither a partial output nor a stray temporary.
+// SIGINT and SIGTERM remove every AtomicOutput temporary and TemporaryFolder still open, print one
+// line and exit 130 / 143, so an interrupted command leaves neither a partial output nor a stray
+// temporary.
 // Installed by the CLI (a library user keeps its own handlers).
 void remove_temporaries_on_signals();
+
+// A folder of files written one by one and renamed into place when all are complete (a dataset
+// item): created empty here, removed with its files by the destructor, or by SIGINT / SIGTERM,
+// unless keep() was called (after the rename). Flat: a signal removes files, not subfolders.
+class TemporaryFolder {
+ public:
+  explicit TemporaryFolder(std::string path);
+  ~TemporaryFolder();
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+  const std::string& path() const { return path_; }
+  void keep();  // it is no longer a temporary (renamed away, or adopted)
+
+ private:
+  std::string path_;
+  int slot_ = -1;
+  bool kept_ = false;
+};
 
 class AtomicOutput {
  public:

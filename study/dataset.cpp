@@ -19,6 +19,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -422,16 +423,18 @@ RenderShardResult render_dataset(const std::string& ds, const RenderShardOptions
       const PlannedItem& it = *todo[k];
       const std::string final_dir = items_dir + "/" + item_name(it.id);
       const std::string mpath = manifest_path(d, it.shard);
-      std::string tmp;
       try {
         struct stat st{};
         bool adopted = false, rendered = false;
         double seconds = 0, rcpu = 0;
+        std::string tmp;
+        // Render into a temporary folder, renamed into place only when every file is complete; one
+        // that fails (an exception, SIGINT, SIGTERM from scancel) is removed at once, not left for
+        // the next run on this host to find (a run elsewhere could not tell its process is gone).
+        std::optional<TemporaryFolder> tmp_folder;
         if (::stat(final_dir.c_str(), &st) != 0) {
-          // Render into a temporary folder, renamed into place only when every file is complete.
           tmp = items_dir + "/.tmp-" + item_name(it.id) + "-" + host + "-" + std::to_string(::getpid()) + "-" + std::to_string(k);
-          fs::remove_all(tmp);
-          fs::create_directories(tmp);
+          tmp_folder.emplace(tmp);
           const auto s0 = std::chrono::steady_clock::now();
           rcpu = render_item_files(d.spec, it, tmp, per_worker);
           seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
@@ -448,6 +451,7 @@ RenderShardResult render_dataset(const std::string& ds, const RenderShardOptions
                 fs::remove_all(tmp);
                 adopted = true, rendered = false;
               } else {
+                tmp_folder->keep();
                 fsync_dir(items_dir);
               }
             } else {
@@ -471,13 +475,6 @@ RenderShardResult render_dataset(const std::string& ds, const RenderShardOptions
           opts.progress(buf);
         }
       } catch (...) {
-        // A failed item leaves nothing behind: its half-written folder goes now rather than at
-        // the next run on this host (a run elsewhere could not tell that its process is gone).
-        // After the rename the folder is complete and tmp no longer exists.
-        if (!tmp.empty()) {
-          std::error_code ec;
-          fs::remove_all(tmp, ec);
-        }
         std::lock_guard<std::mutex> g(mu);
         if (!error) error = std::current_exception();
         return;

@@ -5,6 +5,7 @@
 // checksums verify; a bad spec fails at plan with one line.
 #include <catch2/catch.hpp>
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -221,6 +222,42 @@ TEST_CASE("dataset: an item that runs out of memory fails in one line and leaves
   }
   CHECK(failed > 0);
   CHECK(succeeded > 0);
+}
+
+TEST_CASE("dataset: SIGTERM (scancel) part-way through an item removes its temporary folder, finished items stay", "[dataset]") {
+  const std::string dir = test::temp_dir("dataset_sigterm");
+  const std::string spec = write_spec(dir, 2);
+  const std::string ds = dir + "/ds";
+  REQUIRE(run("dataset plan " + spec + " -o " + ds) == 0);
+  pid_t pid = fork();
+  if (pid == 0) {
+    int devnull = ::open("/dev/null", O_WRONLY);
+    dup2(devnull, STDERR_FILENO);
+    execl(SWEEP_BINARY, SWEEP_BINARY, "dataset", "render", ds.c_str(), "--quiet", "--threads", "1", (char*)nullptr);
+    _exit(127);
+  }
+  // Wait until an item's temporary folder holds a finished file (its blurred image, written first).
+  auto temporary_with_a_file = [&] {
+    std::error_code ec;
+    for (auto& e : fs::directory_iterator(ds + "/items", ec))
+      if (e.path().filename().string().rfind(".tmp-", 0) == 0 && !fs::is_empty(e.path(), ec)) return true;
+    return false;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!temporary_with_a_file() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  REQUIRE(temporary_with_a_file());
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 128 + SIGTERM);
+  CHECK(no_temporaries(ds));
+  const size_t finished = manifest_files(ds).size();
+  CHECK(finished < 2);
+  REQUIRE(run("dataset render " + ds + " --quiet --threads 2") == 0);
+  CHECK(manifest_files(ds).size() == 2);
+  CHECK(run("dataset verify " + ds) == 0);
 }
 
 TEST_CASE("dataset: labels, PSFs and exact ids of an item", "[dataset][slow_sanitized]") {
