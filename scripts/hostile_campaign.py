@@ -75,7 +75,9 @@ def mutate_scene(rng, scene):
         elif isinstance(value, str) and kind < 0.5:
             set_at(s, path, rng.choice(PATHS))
         elif kind < 0.7:
-            set_at(s, path, rng.choice(ODD_VALUES))
+            # A copy: the shared [] and {} would otherwise be mutated by later steps (and cases),
+            # or end up inside themselves.
+            set_at(s, path, copy.deepcopy(rng.choice(ODD_VALUES)))
         elif kind < 0.8 and len(path) > 0:
             delete_at(s, path)
         elif kind < 0.9:
