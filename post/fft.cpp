@@ -53,17 +53,32 @@ void parallel_loop(void* (*work)(char*), char* jobdata, size_t elsize, int njobs
 
 // FFTW aborts the process when one of its own allocations fails (its malloc asserts: exit 134 at a
 // 68-80 MiB address-space limit for a 512² convolution, 216 MiB for 2048²). Planning and buffered
-// plans allocate a few MiB at most (measured: ~3 MiB for 512², in 0.5 MiB row buffers), so before
-// handing control to FFTW we check that the address space holds 16 MiB more (planning) or the
-// array once more plus 16 MiB (execution), and report 'not enough memory' ourselves when it does
-// not. mmap, not malloc: a probe through malloc would move
-// glibc's mmap threshold and change how every later allocation is served.
-void require_fftw_headroom(size_t array_bytes) {
-  size_t bytes = array_bytes + (size_t(16) << 20);
-  void* p = mmap(nullptr, bytes, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
-  if (p == MAP_FAILED) throw std::bad_alloc();
-  munmap(p, bytes);
-}
+// plans allocate a few MiB at most (measured: ~3 MiB for 512², in 0.5 MiB row buffers), so FFTW is
+// entered only while the address space holds 16 MiB (planning) or the array once more plus 16 MiB
+// (execution) for each call inside it: channels are transformed in parallel, and the last to enter
+// checks room for all, so together they cannot run out. Otherwise we report 'not enough memory'
+// ourselves. mmap, not malloc: a probe through malloc would move glibc's mmap threshold and change
+// how every later allocation is served.
+std::atomic<size_t> g_bytes_inside_fftw{0};
+
+class FftwEntry {
+ public:
+  explicit FftwEntry(size_t array_bytes) : need_(array_bytes + (size_t(16) << 20)) {
+    const size_t all = g_bytes_inside_fftw.fetch_add(need_) + need_;
+    void* p = mmap(nullptr, all, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    if (p == MAP_FAILED) {
+      g_bytes_inside_fftw.fetch_sub(need_);
+      throw std::bad_alloc();
+    }
+    munmap(p, all);
+  }
+  ~FftwEntry() { g_bytes_inside_fftw.fetch_sub(need_); }
+  FftwEntry(const FftwEntry&) = delete;
+  FftwEntry& operator=(const FftwEntry&) = delete;
+
+ private:
+  size_t need_;
+};
 
 // Plans are kept for the life of the process: a handful of sizes is all any command uses, and
 // keeping them makes repeated transforms (Richardson-Lucy, per-channel loops) plan-free.
@@ -90,17 +105,17 @@ struct PlanCache {
     size_t nreal = size_t(w) * h, ncomplex = size_t(h) * (w / 2 + 1);
     float* r = fftwf_alloc_real(nreal);
     fftwf_complex* c = fftwf_alloc_complex(ncomplex);
+    fftwf_plan p = nullptr;
     try {
       if (!r || !c) throw std::bad_alloc();
-      require_fftw_headroom(0);  // the planner's own tables and plans
+      FftwEntry entry(0);  // the planner's own tables and plans
+      fftwf_plan_with_nthreads(nthreads);
+      p = forward ? fftwf_plan_dft_r2c_2d(h, w, r, c, FFTW_ESTIMATE) : fftwf_plan_dft_c2r_2d(h, w, c, r, FFTW_ESTIMATE);
     } catch (...) {
       fftwf_free(r);
       fftwf_free(c);
       throw;
     }
-    fftwf_plan_with_nthreads(nthreads);
-    fftwf_plan p = forward ? fftwf_plan_dft_r2c_2d(h, w, r, c, FFTW_ESTIMATE)
-                           : fftwf_plan_dft_c2r_2d(h, w, c, r, FFTW_ESTIMATE);
     fftwf_free(r);
     fftwf_free(c);
     if (!p) throw std::runtime_error("FFTW could not plan a " + std::to_string(w) + "x" + std::to_string(h) + " transform");
@@ -156,16 +171,20 @@ Spectrum forward_fft(const Plane& p) {
   AlignedReal in(p.size());
   std::memcpy(in.p, p.px.data(), p.size() * sizeof(float));
   fftwf_plan plan = plan_cache().get(p.width, p.height, true);
-  require_fftw_headroom(s.bins.size() * sizeof(Complex));
-  fftwf_execute_dft_r2c(plan, in.p, reinterpret_cast<fftwf_complex*>(s.bins.data()));
+  {
+    FftwEntry entry(s.bins.size() * sizeof(Complex));
+    fftwf_execute_dft_r2c(plan, in.p, reinterpret_cast<fftwf_complex*>(s.bins.data()));
+  }
   return s;
 }
 
 Plane inverse_fft(Spectrum s) {
   AlignedReal out(size_t(s.width) * s.height);
   fftwf_plan plan = plan_cache().get(s.width, s.height, false);
-  require_fftw_headroom(s.bins.size() * sizeof(Complex));
-  fftwf_execute_dft_c2r(plan, reinterpret_cast<fftwf_complex*>(s.bins.data()), out.p);
+  {
+    FftwEntry entry(s.bins.size() * sizeof(Complex));
+    fftwf_execute_dft_c2r(plan, reinterpret_cast<fftwf_complex*>(s.bins.data()), out.p);
+  }
   Plane p(s.width, s.height);
   const float scale = 1.f / float(size_t(s.width) * s.height);
   for (size_t i = 0; i < p.size(); ++i) p.px[i] = out.p[i] * scale;
