@@ -423,11 +423,11 @@ RenderShardResult render_dataset(const std::string& ds, const RenderShardOptions
       const PlannedItem& it = *todo[k];
       const std::string final_dir = items_dir + "/" + item_name(it.id);
       const std::string mpath = manifest_path(d, it.shard);
+      std::string tmp;
       try {
         struct stat st{};
         bool adopted = false, rendered = false;
         double seconds = 0, rcpu = 0;
-        std::string tmp;
         // Render into a temporary folder, renamed into place only when every file is complete; one
         // that fails (an exception, SIGINT, SIGTERM from scancel) is removed at once, not left for
         // the next run on this host to find (a run elsewhere could not tell its process is gone).
@@ -474,6 +474,15 @@ RenderShardResult render_dataset(const std::string& ds, const RenderShardOptions
                         res.already_done, rate * 60, double(todo.size() - size_t(n)) / rate);
           opts.progress(buf);
         }
+      } catch (const InputError& e) {
+        // A file that could not be written (a full disk) is named as the item's, not as the
+        // temporary folder's, which is gone by now.
+        std::string why = e.what();
+        if (!tmp.empty())
+          for (size_t at; (at = why.find(tmp)) != std::string::npos;) why.replace(at, tmp.size(), final_dir);
+        std::lock_guard<std::mutex> g(mu);
+        if (!error) error = std::make_exception_ptr(InputError(why));
+        return;
       } catch (...) {
         std::lock_guard<std::mutex> g(mu);
         if (!error) error = std::current_exception();

@@ -260,6 +260,44 @@ TEST_CASE("dataset: SIGTERM (scancel) part-way through an item removes its tempo
   CHECK(run("dataset verify " + ds) == 0);
 }
 
+TEST_CASE("dataset: a full disk mid-item exits 2 in one line naming the item's file, leaving no temporary folder", "[dataset]") {
+  // A 400 kB tmpfs in a private mount namespace (root and unshare -m, as tests/renderer/
+  // test_full_disk.cpp): one item of the tiny spec is ~340 kB, so with 150 kB of filler its first
+  // EXRs fit and a later one does not.
+  if (geteuid() != 0 || std::system("unshare -m true > /dev/null 2>&1") != 0) {
+    WARN("needs root and unshare -m to mount a small tmpfs; skipped");
+    return;
+  }
+  const std::string dir = test::temp_dir("dataset_full_disk"), mnt = dir + "/disk";
+  const std::string spec = write_spec(dir, 1);
+  REQUIRE(run("dataset plan " + spec + " -o " + dir + "/plan") == 0);
+  fs::create_directories(mnt);
+  std::ofstream(dir + "/run.sh") << "set -u\n"
+      "mount -t tmpfs -o size=400k sweep-full '" << mnt << "' || exit 90\n"
+      "cp -a '" << dir << "/plan' '" << mnt << "/ds'\n"
+      "head -c 153600 /dev/zero > '" << mnt << "/filler'\n"
+      << sweep_cmd("dataset render '" + mnt + "/ds' --quiet --threads 2") << " 2> '" << dir << "/err'; echo $? > '" << dir << "/rc'\n"
+      "ls -A '" << mnt << "/ds/items' > '" << dir << "/ls'\n"
+      "cat '" << mnt << "'/ds/manifest/* > '" << dir << "/manifest' 2> /dev/null\n"
+      "exit 0\n";
+  int st = std::system(("unshare -m sh '" + dir + "/run.sh' > '" + dir + "/log' 2>&1").c_str());
+  REQUIRE(WIFEXITED(st));
+  REQUIRE(WEXITSTATUS(st) == 0);
+  auto slurp = [](const std::string& f) {
+    std::ifstream in(f);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string err = slurp(dir + "/err");
+  INFO(err);
+  CHECK(slurp(dir + "/rc") == "2\n");
+  CHECK(std::count(err.begin(), err.end(), '\n') == 1);
+  CHECK(err.find("No space left on device") != std::string::npos);
+  CHECK(err.find(mnt + "/ds/items/000000/") != std::string::npos);  // the item's file, not the temporary's
+  CHECK(err.find(".tmp-") == std::string::npos);
+  CHECK(slurp(dir + "/ls").empty());
+  CHECK(slurp(dir + "/manifest").empty());
+}
+
 TEST_CASE("dataset: labels, PSFs and exact ids of an item", "[dataset][slow_sanitized]") {
   const std::string dir = test::temp_dir("dataset_item");
   const std::string spec = write_spec(dir, 1);
