@@ -27,10 +27,10 @@ int resolved_threads() {
 }
 
 // FFTW's parallel loops, run on TBB's pool instead of FFTW's own, whose pthread_create result is
-// never checked: under an address-space limit a worker that could not start was waited for forever
-// (`sweep convolve` hung at ~200 MiB). TBB reports a worker it cannot start by throwing; the
-// exception must not unwind through FFTW's C frames, and the transform must still be whole, so any
-// job that did not finish runs here, inline. (std::thread per job would also do, but starting
+// never checked: under an address-space limit a worker that could not start was waited for
+// forever (a 512² `sweep convolve` hung at 72-76 MiB). TBB reports a worker it cannot start by
+// throwing; the exception must not unwind through FFTW's C frames, and the transform must still be
+// whole, so any job that did not finish runs here, inline. (std::thread per job would also do, but starting
 // threads made a 2048² deconvolution 15-25 % slower; TBB's pool is already warm.)
 void parallel_loop(void* (*work)(char*), char* jobdata, size_t elsize, int njobs, void*) noexcept {
   std::unique_ptr<std::atomic<bool>[]> done(new (std::nothrow) std::atomic<bool>[size_t(std::max(njobs, 0))]());
