@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -116,7 +117,10 @@ std::vector<json> translate_shape(Args& a, const std::string& type, const ShapeC
     if (a.has("S")) a.note("S", Status::Ignored, "shading tangents are not used");
     if (a.has("faceIndices")) a.note("faceIndices", Status::Ignored, "face indices are only for ptex");
     // A textured parallelogram of two triangles with the unit square's uvs is exactly a Sweep quad.
-    if (P.size() == 12 && idx.size() == 6 && uv.size() == 8) {
+    // Only for valid indices and normals: anything else goes on to mesh(), which says what is wrong
+    // (libFuzzer found an index of 9 read out of bounds here).
+    const bool valid = std::all_of(idx.begin(), idx.end(), [](long long i) { return i >= 0 && i < 4; }) && (N.empty() || N.size() == 12);
+    if (P.size() == 12 && idx.size() == 6 && uv.size() == 8 && valid) {
       int corner[4] = {-1, -1, -1, -1};  // vertex at uv (0,0), (1,0), (0,1), (1,1)
       for (int v = 0; v < 4; ++v) {
         int k = int(uv[2 * v] == 1) + 2 * int(uv[2 * v + 1] == 1);

@@ -139,6 +139,11 @@ TEST_CASE("pbrt shapes: orientation from winding, ReverseOrientation and N, quad
   CHECK(row(l, "Shape \"loopsubdiv\"")->status == Status::Approximated);
   CHECK(error_of("Shape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" [0 1 7]\n") ==
         "t.pbrt:5:53: \"integer indices\": index 7 outside the 3 points");
+  // The unit-square quad's shortcut looks at the indices and normals before mesh() checks them:
+  // libFuzzer's finding read P[27] there (out of bounds under AddressSanitizer). Now the same errors.
+  const std::string square = "Shape \"trianglemesh\" \"point3 P\" [0 0 0  2 0 0  2 1 0  0 1 0] \"point2 uv\" [0 0 1 0 1 1 0 1]";
+  CHECK(error_of(square + " \"integer indices\" [0 9 2 0 2 3]\n").find("index 9 outside the 4 points") != std::string::npos);
+  CHECK(error_of(square + " \"integer indices\" [0 1 2 0 2 3] \"normal N\" [0 0 1]\n").find("needs one normal per point") != std::string::npos);
 }
 
 TEST_CASE("pbrt plymesh: ASCII and binary PLY give the same triangles", "[pbrt]") {
