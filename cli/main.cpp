@@ -102,14 +102,11 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::fprintf(stderr, "sweep: error: %s\n", printable_line(e.what()).c_str());
     return kExitBadInput;
-  } catch (const std::bad_alloc&) {
-    // An input whose size no up-front check foresaw: still the input's doing, and one line.
-    std::fprintf(stderr, "sweep: error: not enough memory for this input\n");
-    return kExitBadInput;
   } catch (const std::exception& e) {
-    // TBB reports a worker thread it could not start (no address space for its stack) as a
+    // An input whose size no up-front check foresaw: still the input's doing, and one line. TBB
+    // reports a worker thread it could not start (no address space for its stack) as a
     // runtime_error of this text, from whichever parallel loop first needed it: the same shortage.
-    if (std::strstr(e.what(), "pthread_create has failed")) {
+    if (dynamic_cast<const std::bad_alloc*>(&e) || std::strstr(e.what(), "pthread_create has failed")) {
       std::fprintf(stderr, "sweep: error: not enough memory for this input\n");
       return kExitBadInput;
     }

@@ -443,12 +443,12 @@ RenderShardResult render_dataset(const std::string& ds, const RenderShardOptions
         {
           ManifestLock lock(mpath);
           if (read_manifest(mpath).count(it.id)) {  // another worker finished it first
-            if (!tmp.empty()) fs::remove_all(tmp);
+            tmp_folder.reset();  // drops our copy
           } else {
             if (!tmp.empty()) {
               if (::rename(tmp.c_str(), final_dir.c_str()) != 0) {
                 // The folder appeared meanwhile (another worker): it is complete, ours is the same.
-                fs::remove_all(tmp);
+                tmp_folder.reset();
                 adopted = true, rendered = false;
               } else {
                 tmp_folder->keep();
