@@ -36,24 +36,7 @@ void describe_options(CLI::App& sub) {
     if (opt->get_type_name() == "TEXT" && is_number(d)) opt->type_name("NUMBER");
     if (opt->get_type_name() == "TEXT" && d.find(',') != std::string::npos) opt->type_name("X,Y");
   }
-}
-
-// Every message is one line whatever it quotes: a key, a path or a value with a newline or other
-// control character in it (JSON allows "\n" in a key; a file name may hold one) is shown escaped,
-// as \n, \r, \t or \xNN.
-std::string printable_line(const std::string& s) {
-  std::string out;
-  for (unsigned char c : s) {
-    if (c == '\n') out += "\\n";
-    else if (c == '\r') out += "\\r";
-    else if (c == '\t') out += "\\t";
-    else if (c < 0x20 || c == 0x7f) {
-      char hex[8];
-      std::snprintf(hex, sizeof hex, "\\x%02x", c);
-      out += hex;
-    } else out += char(c);
-  }
-  return out;
+  for (CLI::App* nested : sub.get_subcommands({})) describe_options(*nested);  // dataset plan, ...
 }
 
 }  // namespace
@@ -77,9 +60,13 @@ int main(int argc, char** argv) {
     CLI::App* sub = app.add_subcommand(c.name, c.description);
     actions.emplace_back(sub, c.setup(*sub));
     describe_options(*sub);
-    sub->add_option("--plugin", plugins, "Load a plugin library (a path, or a name searched in SWEEP_PLUGIN_PATH); repeatable")
-        ->expected(1)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    // A command's own subcommands (dataset plan, render, ...) take it too, after their name.
+    std::vector<CLI::App*> takers{sub};
+    for (CLI::App* nested : sub->get_subcommands({})) takers.push_back(nested);
+    for (CLI::App* a : takers)
+      a->add_option("--plugin", plugins, "Load a plugin library (a path, or a name searched in SWEEP_PLUGIN_PATH); repeatable")
+          ->expected(1)
+          ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   }
   try {
     app.parse(argc, argv);

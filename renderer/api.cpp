@@ -55,7 +55,12 @@ json render_metadata(const Scene& scene, const RenderResult& r) {
   }
   auto ch = color_space_chromaticities(scene.film.color_space);
   md["chromaticities"] = std::vector<float>(ch.begin(), ch.end());
-  md["sweep:scene"] = describe_scene(scene).dump();
+  // The sampler as rendered: --spp and --seed (RenderOptions) override the scene's own, and the
+  // header must not say one thing in sweep:spp and another in sweep:scene.
+  json described = describe_scene(scene);
+  described["sampler"]["spp"] = r.spp;
+  described["sampler"]["seed"] = r.seed;
+  md["sweep:scene"] = described.dump();
   md["sweep:objects"] = object_labels(scene).dump();
   md.update(scene.film_plugin->metadata());  // the film's own (the spectral layout's attributes)
   return md;
@@ -79,6 +84,7 @@ void write_render(const std::string& exr_path, const Image& image, const WriteOp
   // A second name (hard link) for the old EXR, never committed: the old file stays in place, so a
   // signal that removes the temporaries in between loses nothing.
   AtomicOutput backup(exr_path);
+  fs::remove(backup.temp_path(), ec);  // the name was created empty and exclusively; the link takes it
   fs::create_hard_link(exr_path, backup.temp_path(), ec);
   const bool had_old = !ec;
   exr.commit();

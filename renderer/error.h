@@ -19,4 +19,8 @@ class InputError : public std::runtime_error {
 // "file: path: message" with the empty parts left out.
 std::string located(const std::string& file, const std::string& path, const std::string& message);
 
+// `s` as one printable line: control characters and bytes that are not valid UTF-8 escaped as
+// \n, \r, \t or \xNN (what the CLI prints and the Python module raises).
+std::string printable_line(const std::string& s);
+
 }  // namespace sweep

@@ -3,6 +3,8 @@
 
 #include <fcntl.h>
 #include <sys/mman.h>
+#include <sys/random.h>
+#include <sys/stat.h>
 #include <sys/syscall.h>
 #include <signal.h>
 #include <unistd.h>
@@ -11,6 +13,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -80,6 +84,9 @@ bool stores_linear_values(const std::string& path) {
 void require_output_file(const std::string& path, const std::string& flag, std::initializer_list<const char*> extensions) {
   if (path.empty()) return;
   require_output_directory(path, flag);
+  // Checked again when the output is renamed into place; here it fails before any work is done.
+  if (struct stat st{}; ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+    throw InputError(flag + " " + path + ": exists and is not a regular file");
   const std::string ext = lowercase_extension(path);
   std::string allowed;
   for (const char* e : extensions) {
@@ -140,8 +147,9 @@ extern "C" void on_terminating_signal(int sig) {
       if (g_temp_is_folder[i]) remove_flat_folder_in_handler(g_temp_path[i]);
       else ::unlink(g_temp_path[i]);
     }
-  const char* msg = sig == SIGINT ? "sweep: interrupted (SIGINT); unfinished output removed\n"
-                                  : "sweep: terminated (SIGTERM); unfinished output removed\n";
+  const char* msg = sig == SIGINT    ? "sweep: interrupted (SIGINT); unfinished output removed\n"
+                    : sig == SIGHUP ? "sweep: hung up (SIGHUP); unfinished output removed\n"
+                                    : "sweep: terminated (SIGTERM); unfinished output removed\n";
   ssize_t ignored = ::write(STDERR_FILENO, msg, std::strlen(msg));
   (void)ignored;
   ::_exit(128 + sig);
@@ -155,6 +163,10 @@ void remove_temporaries_on_signals() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);  // the terminal went away (a dropped ssh session)
+  // Past a file-size limit (ulimit -f) the kernel would kill the process with SIGXFSZ, leaving the
+  // temporary; ignored, the write fails with EFBIG instead, which every writer reports and cleans up.
+  signal(SIGXFSZ, SIG_IGN);
 }
 
 TemporaryFolder::TemporaryFolder(std::string path) : path_(std::move(path)) {
@@ -182,12 +194,27 @@ AtomicOutput::AtomicOutput(std::string final_path) : final_(std::move(final_path
   static std::atomic<int> counter{0};
   fs::path f(final_);
   fs::path dir = f.has_parent_path() ? f.parent_path() : fs::path(".");
-  // Built by appending: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string&&.
-  std::string name = ".";
-  name += f.stem().string();
-  name += ".tmp" + std::to_string(getpid()) + "_" + std::to_string(counter++);
-  name += f.extension().string();
-  temp_ = (dir / name).string();
+  // The temporary is created here, exclusively and not through a symlink, under a name with 64
+  // random bits: in a folder others can write to, a name derived from the pid alone could be
+  // planted beforehand as a symlink, and the writer would then overwrite whatever it points to.
+  for (int attempt = 0;; ++attempt) {
+    uint64_t r = 0;
+    if (::getrandom(&r, sizeof r, 0) != ssize_t(sizeof r)) r = uint64_t(std::chrono::steady_clock::now().time_since_epoch().count()) * 0x9E3779B97F4A7C15ull;
+    char tag[17];
+    std::snprintf(tag, sizeof tag, "%016llx", (unsigned long long)r);
+    // Built by appending: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string&&.
+    std::string name = ".";
+    name += f.stem().string();
+    name += ".tmp" + std::to_string(getpid()) + "_" + std::to_string(counter++) + "_" + tag;
+    name += f.extension().string();
+    temp_ = (dir / name).string();
+    int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    if (fd >= 0) {
+      ::close(fd);
+      break;
+    }
+    if (errno != EEXIST || attempt == 16) throw InputError(final_ + ": cannot write output: " + std::strerror(errno));
+  }
   slot_ = claim_temp_slot(temp_);
 }
 
@@ -208,6 +235,10 @@ void AtomicOutput::commit() {
   ::close(fd);
   if (rc != 0 && e != EINVAL && e != EROFS) throw InputError(final_ + ": cannot write output: " + std::strerror(e));
   std::error_code ec;
+  // Renaming over a device, a FIFO or a socket would replace it (as root, /dev/full became a
+  // 369-byte file): only a regular file (or nothing) is replaced. A folder fails in rename itself.
+  if (struct stat st{}; ::stat(final_.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode))
+    throw InputError(final_ + ": cannot write output: exists and is not a regular file");
   fs::rename(temp_, final_, ec);
   if (ec) throw InputError(final_ + ": cannot write output: " + ec.message());
   committed_ = true;
@@ -282,7 +313,50 @@ bool png_header_size(const std::string& path, int* w, int* h, int* c) {
   return true;
 }
 
+// What is wrong with an EXR's header, or "" (also for a file that is not an EXR: OpenEXR says so).
+// Each attribute's value is preceded by its size, which OpenEXR allocates and clears before
+// reading: a 654-byte file whose "Software" string claimed 1.95 GB took 2.5 GB and seconds. Every
+// size must fit in what is left of the file; walked here before OpenEXR opens it.
+std::string exr_header_problem(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::error_code ec;
+  const uint64_t size = fs::file_size(path, ec);
+  if (!f || ec) return "";
+  unsigned char head[8];
+  if (!f.read(reinterpret_cast<char*>(head), 8) || head[0] != 0x76 || head[1] != 0x2f || head[2] != 0x31 || head[3] != 0x01) return "";
+  const bool multipart = head[5] & 0x10;  // version flags, bit 12
+  auto read_string = [&](std::string& out) {  // null-terminated, at most 255 characters
+    out.clear();
+    for (char c; f.get(c);) {
+      if (c == '\0') return true;
+      if (out.size() == 255) return false;
+      out += c;
+    }
+    return false;
+  };
+  for (int part = 0;; ++part) {
+    int attributes = 0;
+    for (std::string name, type;; ++attributes) {
+      if (!read_string(name)) return "EXR header truncated or damaged (an attribute name)";
+      if (name.empty()) break;  // the end of this header
+      if (!read_string(type)) return "EXR header truncated or damaged (attribute " + name + ")";
+      unsigned char b[4];
+      if (!f.read(reinterpret_cast<char*>(b), 4)) return "EXR header truncated (attribute " + name + ")";
+      const int64_t n = int32_t(uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24);
+      const uint64_t at = uint64_t(f.tellg());
+      if (n < 0 || uint64_t(n) > size - std::min(size, at))
+        return "EXR header: attribute " + name + " claims " + std::to_string(n) + " bytes, the file has " + std::to_string(size - std::min(size, at)) +
+               " left (truncated, or the header lies)";
+      f.seekg(std::streamoff(n), std::ios::cur);
+    }
+    // A single-part file has one header; a multipart file's list ends with an empty one.
+    if (!multipart || attributes == 0) return "";
+    if (part > 100000) return "EXR header: too many parts";
+  }
+}
+
 Image read_exr(const std::string& path) {
+  if (std::string problem = exr_header_problem(path); !problem.empty()) throw InputError(path + ": " + problem);
   try {
     Imf::InputFile in(path.c_str());
     const Imf::Header& h = in.header();

@@ -93,9 +93,9 @@ void require_output_directory(const std::string& path, const std::string& flag);
 // The message names the flag, the path and the extensions allowed. An empty path passes.
 void require_output_file(const std::string& path, const std::string& flag, std::initializer_list<const char*> extensions);
 
-// SIGINT and SIGTERM remove every AtomicOutput temporary and TemporaryFolder still open, print one
-// line and exit 130 / 143, so an interrupted command leaves neither a partial output nor a stray
-// temporary.
+// SIGINT, SIGTERM and SIGHUP remove every AtomicOutput temporary and TemporaryFolder still open,
+// print one line and exit 130 / 143 / 129, so an interrupted command leaves neither a partial
+// output nor a stray temporary. SIGXFSZ is ignored, so a file-size limit is a write error (EFBIG).
 // Installed by the CLI (a library user keeps its own handlers).
 void remove_temporaries_on_signals();
 

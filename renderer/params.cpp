@@ -83,6 +83,19 @@ float Params::get_float(const std::string& key, std::optional<double> fallback, 
   return f;
 }
 
+uint64_t Params::get_seed(const std::string& key, uint64_t fallback) {
+  if (!has(key)) return fallback;
+  const json& v = need(key);
+  constexpr uint64_t kMax = uint64_t(1) << 53;
+  if (v.is_number_unsigned() && v.get<uint64_t>() <= kMax) return v.get<uint64_t>();
+  if (v.is_number_integer() && !v.is_number_unsigned() && v.get<long long>() >= 0 && uint64_t(v.get<long long>()) <= kMax)
+    return uint64_t(v.get<long long>());
+  // A whole number written as 12.0: below 2^53 every whole double is the number that was written.
+  if (v.is_number_float() && v.get<double>() >= 0 && v.get<double>() < double(kMax) && v.get<double>() == std::floor(v.get<double>()))
+    return uint64_t(v.get<double>());
+  fail(key, "expected an integer from 0 to 2^53, got " + v.dump());
+}
+
 int Params::get_int(const std::string& key, std::optional<int> fallback, Range r) {
   if (!has(key)) {
     if (fallback) return *fallback;

@@ -53,6 +53,9 @@ class Params {
   // and 1e-50 zero, past a range check done on the double.
   float get_float(const std::string& key, std::optional<double> fallback = {}, Range r = {});
   int get_int(const std::string& key, std::optional<int> fallback = {}, Range r = {});
+  // A seed: a whole number from 0 to 2^53, the range EXR headers (doubles) hold exactly. Checked
+  // on the JSON integer itself, so 2^53 + 1 is refused rather than rounded to 2^53 as a double.
+  uint64_t get_seed(const std::string& key, uint64_t fallback);
   bool get_bool(const std::string& key, std::optional<bool> fallback = {});
   std::string get_string(const std::string& key, std::optional<std::string> fallback = {});
   // One of `choices`; the error lists them.

@@ -1,8 +1,13 @@
 #include "renderer/plugin_loader.h"
 
 #include <dlfcn.h>
+#include <elf.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -37,6 +42,38 @@ std::string find_by_name(const std::string& name, const std::string& context) {
                    (folders.empty() ? " (unset)" : "=" + folders));
 }
 
+// What is wrong with an ELF library's layout, or "". dlopen maps each segment from the file and
+// the loader then reads it: a segment that runs past the end of a truncated file is a SIGBUS in
+// the middle of dlopen (a library cut at 5000 bytes killed the process), not an error it returns.
+// So the headers are read here and every segment must lie within the file; anything that is not a
+// 64-bit ELF is left to dlopen, which refuses it cleanly.
+std::string elf_layout_problem(const std::string& path) {
+  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return "";
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st{};
+  if (::fstat(fd, &st) != 0) return "";
+  const uint64_t size = uint64_t(st.st_size);
+  Elf64_Ehdr eh{};
+  if (::pread(fd, &eh, sizeof eh, 0) != ssize_t(sizeof eh)) return "";
+  if (std::memcmp(eh.e_ident, ELFMAG, SELFMAG) != 0 || eh.e_ident[EI_CLASS] != ELFCLASS64) return "";
+  const std::string cut = "truncated or damaged ELF file (";
+  if (eh.e_phentsize != sizeof(Elf64_Phdr) || eh.e_phnum == 0) return cut + "no program headers)";
+  if (eh.e_phoff > size || uint64_t(eh.e_phnum) * sizeof(Elf64_Phdr) > size - eh.e_phoff) return cut + "program headers past its end)";
+  for (unsigned i = 0; i < eh.e_phnum; ++i) {
+    Elf64_Phdr ph{};
+    if (::pread(fd, &ph, sizeof ph, off_t(eh.e_phoff + uint64_t(i) * sizeof ph)) != ssize_t(sizeof ph)) return cut + "unreadable)";
+    if (ph.p_type == PT_NULL) continue;
+    if (ph.p_offset > size || ph.p_filesz > size - ph.p_offset)
+      return cut + "segment " + std::to_string(i) + " needs " + std::to_string(ph.p_offset + ph.p_filesz) + " bytes, the file has " +
+             std::to_string(size) + ")";
+  }
+  return "";
+}
+
 }  // namespace
 
 void load_plugin(const std::string& name_or_path, const std::string& base_dir, const std::string& context) {
@@ -66,6 +103,8 @@ void load_plugin(const std::string& name_or_path, const std::string& base_dir, c
   // RTLD_NOW: an unresolved symbol is an error here, not a crash in the middle of a render.
   // RTLD_LOCAL: two plugins cannot replace each other's symbols. The handle is never closed: the
   // registrations point into the library.
+  if (std::string problem = elf_layout_problem(canon.string()); !problem.empty())
+    throw InputError(context + ": cannot load plugin " + p.string() + ": " + problem);
   if (!dlopen(canon.c_str(), RTLD_NOW | RTLD_LOCAL)) {
     const char* e = dlerror();
     std::string msg = e ? e : "unknown error";

@@ -130,6 +130,10 @@ void apply_override(json& scene, const std::string& assignment, const std::strin
   }
   if (!cur.empty()) keys.push_back(cur);
   if (keys.empty()) throw InputError(where + "--set " + assignment + ": empty path");
+  // Each key may create a level of nesting, and copying JSON recurses once a level: a path of
+  // 60000 keys overflowed the stack. Scenes are bounded by the same depth as parsed files.
+  if (keys.size() > size_t(kMaxJsonDepth))
+    throw InputError(where + "--set " + assignment.substr(0, 60) + "...: path deeper than " + std::to_string(kMaxJsonDepth) + " levels");
   // One walk for both uses: an assignment creates missing intermediate objects, a removal
   // ("PATH=null", e.g. a key the new camera type does not take) needs the whole path to exist.
   const bool remove = value == "null";
@@ -141,7 +145,8 @@ void apply_override(json& scene, const std::string& assignment, const std::strin
   for (size_t i = 0; i + 1 < keys.size() + (remove ? 0 : 1); ++i) {
     const std::string& k = keys[i];
     bool last = i + 1 == keys.size();
-    walked += (walked.empty() ? "" : ".") + k;
+    // Named as scene errors name it: objects[7].name, whichever spelling --set was given.
+    walked += node->is_array() ? "[" + k + "]" : (walked.empty() ? "" : ".") + k;
     if (node->is_array()) {
       char* end = nullptr;
       long idx = std::strtol(k.c_str(), &end, 10);
@@ -217,15 +222,7 @@ std::unique_ptr<Scene> load_scene_json(json j, const std::string& file) {
     Params sp = root.child("sampler");
     sp.get_enum("type", {"sobol"}, "sobol");
     scene->spp = sp.get_int("spp", 16, Range::at_least(1));
-    long long seed = 0;
-    if (sp.has("seed")) {
-      const json& sv = sp.get_json("seed");
-      // At most 2^53: seeds are written to EXR headers as numbers (doubles are exact up to there).
-      if (!sv.is_number_integer() || sv.get<long double>() < 0 || sv.get<long double>() > 9007199254740992.0L)
-        sp.fail("seed", "expected an integer from 0 to 2^53");
-      seed = sv.get<long long>();
-    }
-    scene->seed = uint64_t(seed);
+    scene->seed = sp.get_seed("seed", 0);
     sp.check_unused();
   }
   {

@@ -6,11 +6,60 @@
 //   {"type": "mesh", "positions": [x,y,z, ...], "indices": [i,j,k, ...]}  inline triangles
 #include <tiny_obj_loader.h>
 
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <string_view>
+
 #include "renderer/error.h"
 #include "renderer/input_file.h"
 #include "renderer/shape.h"
 
 namespace sweep {
+namespace {
+
+// tinyobjloader reads a number it cannot parse ("nan", "inf", "1,5", "abc") as 0 without a word,
+// so a corrupt vertex would silently move to the origin. Every number of a `v`, `vn` or `vt` line
+// is checked here first: it must be a finite decimal number (an optional sign, digits, a point,
+// an exponent). Returns "" or the first problem, with its line number.
+std::string obj_number_problem(const std::string& text) {
+  size_t line_no = 0, pos = 0;
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    ++line_no;
+    std::string_view line(text.data() + pos, end - pos);
+    pos = end + 1;
+    if (size_t hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+    auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; };
+    size_t i = 0;
+    while (i < line.size() && is_space(line[i])) ++i;
+    size_t k = i;
+    while (k < line.size() && !is_space(line[k])) ++k;
+    std::string_view keyword = line.substr(i, k - i);
+    if (keyword != "v" && keyword != "vn" && keyword != "vt") continue;
+    for (i = k;;) {
+      while (i < line.size() && is_space(line[i])) ++i;
+      if (i == line.size()) break;
+      k = i;
+      while (k < line.size() && !is_space(line[k])) ++k;
+      std::string_view token = line.substr(i, k - i);
+      i = k;
+      std::string_view digits = token;
+      if (!digits.empty() && (digits[0] == '+' || digits[0] == '-')) digits.remove_prefix(1);
+      double value = 0;
+      auto [end_ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value, std::chars_format::general);
+      // from_chars also reads "nan" and "inf": a digit or a point must lead.
+      bool numeric = !digits.empty() && (std::isdigit(static_cast<unsigned char>(digits[0])) || digits[0] == '.');
+      if (!numeric || ec != std::errc() || end_ptr != digits.data() + digits.size() || !std::isfinite(value) ||
+          std::abs(value) > double(std::numeric_limits<float>::max()))
+        return "line " + std::to_string(line_no) + ": '" + std::string(token.substr(0, 40)) + "' is not a finite number";
+    }
+  }
+  return "";
+}
+
+}  // namespace
 
 // Errors name the scene file and the JSON path of "file" (p.fail), then the OBJ and its problem.
 std::shared_ptr<TriangleMesh> load_obj(const std::string& path, const Params& p) {
@@ -27,6 +76,7 @@ std::shared_ptr<TriangleMesh> load_obj(const std::string& path, const Params& p)
   } catch (const InputError& e) {
     p.fail("file", e.what());
   }
+  if (std::string problem = obj_number_problem(text); !problem.empty()) fail(problem);
   if (!reader.ParseFromString(text, std::string(), cfg)) {
     std::string msg = reader.Error();
     while (!msg.empty() && (msg.back() == '\n' || msg.back() == '\r')) msg.pop_back();

@@ -29,6 +29,12 @@ const char* kGood = R"({
   ]
 })";
 
+std::string repeat(const std::string& s, int n) {
+  std::string out;
+  for (int i = 0; i < n; ++i) out += s;
+  return out;
+}
+
 struct Case {
   const char* what;
   std::string scene;    // scene text ("" = the good scene)
@@ -52,7 +58,9 @@ TEST_CASE("the good scene of the bad-input table renders", "[badinput][cli]") {
   CHECK(std::filesystem::exists(dir + "/out.exr"));
   CHECK(std::filesystem::exists(dir + "/out.png"));
   // An OBJ's mtllib is never opened (the scene gives materials): /dev/zero there cannot hang it.
-  std::ofstream(dir + "/m.obj") << "mtllib /dev/zero\nv -1 -1 -3\nv 1 -1 -3\nv 0 1 -3\nf 1 2 3\n";
+  // The number check takes every form OBJ writers use: signs, exponents, a leading point, vertex
+  // colours, comments.
+  std::ofstream(dir + "/m.obj") << "mtllib /dev/zero\nv -1 -1 -3 # a corner\nv +1 -1e0 -3 0.5 0.5 0.5\nv 0 1 -.3E+1\nf 1 2 3\n";
   std::ofstream(dir + "/obj.json") << replace(kGood, "{\"type\": \"sphere\", \"center\": [0, 0, -2], \"radius\": 0.5}", "{\"type\": \"obj\", \"file\": \"m.obj\"}");
   r = run_sweep_bounded("render " + dir + "/obj.json -o " + dir + "/obj.exr --quiet");
   CHECK_FALSE(r.timed_out);
@@ -97,7 +105,11 @@ TEST_CASE("malformed scenes and flags: one-line error, exit code 2, no output", 
       {"missing environment map", replace(g, "\"objects\"", "\"lights\": [{\"type\": \"environment_map\", \"file\": \"sky.exr\"}], \"objects\""), "", "lights[0].file"},
       {"bad motion", replace(g, "\"material\": \"grey\"}", "\"material\": \"grey\", \"motion\": {\"speed\": 3}}"), "", "objects[0].motion"},
       {"NaN through --set", "", "--set camera.fov=nan", "camera.fov: expected a number"},
-      {"--set into a missing array element", "", "--set objects[7].name=x", "objects.7"},
+      // The JSON parser quotes what it last read: a byte that is not UTF-8 is printed escaped.
+      {"a name holding a byte that is not UTF-8", replace(g, "\"ball\"", "\"ba\xffll\""), "", "ill-formed UTF-8 byte; last read: '\"ba\\xff'"},
+      {"--set into a missing array element", "", "--set objects[7].name=x", "objects[7]: no such array element"},
+      // 60000 keys overflowed the stack (the JSON copies recurse once a level); 1000 are refused the same way.
+      {"--set path deeper than scenes may nest", "", "--set a" + repeat(".a", 999) + "=1", "path deeper than 64 levels"},
       {"negative spp", "", "--spp -3", "--spp"},
       // Each value fits its own check; together they give ray origins of 1e30 m, which Embree would
       // abort on (the tracer lets such rays miss; the loader refuses the camera first).
@@ -163,6 +175,13 @@ TEST_CASE("broken files a scene refers to: one-line error naming the scene and t
        "{\"type\": \"obj\", \"file\": \"m.obj\"}", "objects[0].shape.file: "},
       {"OBJ normal index past the list", "m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//4\n", ball,
        "{\"type\": \"obj\", \"file\": \"m.obj\"}", "objects[0].shape.file: "},
+      // tinyobjloader reads what it cannot parse as 0: the vertex would move to the origin silently.
+      {"OBJ vertex that is NaN", "m.obj", "v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", ball,
+       "{\"type\": \"obj\", \"file\": \"m.obj\"}", "m.obj: line 1: 'nan' is not a finite number"},
+      {"OBJ normal that is not a number", "m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 x1\nf 1//1 2//1 3//1\n", ball,
+       "{\"type\": \"obj\", \"file\": \"m.obj\"}", "m.obj: line 4: 'x1' is not a finite number"},
+      {"OBJ texture coordinate with a decimal comma", "m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0,5 0\nf 1/1 2/1 3/1\n", ball,
+       "{\"type\": \"obj\", \"file\": \"m.obj\"}", "m.obj: line 4: '0,5' is not a finite number"},
       {"corrupt environment map", "sky.png", "this is not a PNG", "\"objects\"",
        "\"lights\": [{\"type\": \"environment_map\", \"file\": \"sky.png\"}], \"objects\"", "lights[0].file: "},
       // With the whole signature libpng itself decodes, and prints its own error line to stderr.
@@ -191,6 +210,34 @@ TEST_CASE("broken files a scene refers to: one-line error naming the scene and t
     int files = 0;
     for (auto& e : std::filesystem::directory_iterator(dir)) files += e.path().filename() != "scene.json" && e.path().filename() != c.file;
     CHECK(files == 0);
+  }
+}
+
+TEST_CASE("an EXR whose header claims an attribute bigger than the file: one line, exit 2, before OpenEXR allocates it", "[badinput][cli]") {
+  // libFuzzer's finding: a 654-byte EXR whose "Software" string claimed 1.95 GB made OpenEXR
+  // allocate and clear it (2.5 GB, seconds). Here a real EXR's attribute size is patched the same way.
+  std::string dir = temp_dir("exr_lies");
+  auto r = run_sweep("psf --size 9 --A 4 -o " + dir + "/psf.exr");
+  REQUIRE(r.exit_code == 0);
+  std::string bytes;
+  {
+    std::ifstream in(dir + "/psf.exr", std::ios::binary);
+    bytes.assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+  const std::string key = std::string("software") + '\0' + "string" + '\0';
+  const size_t at = bytes.find(key);
+  REQUIRE(at != std::string::npos);
+  for (int k = 0; k < 4; ++k) bytes[at + key.size() + size_t(k)] = k == 3 ? '\x74' : '\xff';  // 0x74ffffff bytes
+  std::ofstream(dir + "/lies.exr", std::ios::binary) << bytes;
+  for (const std::string& cmd : {"convolve " + dir + "/lies.exr --psf " + dir + "/psf.exr -o " + dir + "/out.exr",
+                                "convolve " + dir + "/psf.exr --psf " + dir + "/lies.exr -o " + dir + "/out.exr"}) {
+    r = run_sweep_bounded(cmd);
+    INFO(cmd << " -> " << r.err);
+    CHECK_FALSE(r.timed_out);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("lies.exr: EXR header: attribute software claims 1962934271 bytes") != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK_FALSE(std::filesystem::exists(dir + "/out.exr"));
   }
 }
 

@@ -12,6 +12,8 @@
 #include <OpenEXR/ImfStringAttribute.h>
 
 #include <dlfcn.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -45,6 +47,12 @@ TEST_CASE("EXR convention: software, sweep:version, numeric seed, opaque A besid
     CHECK(seed->value() == 7);
     CHECK(h.findTypedAttribute<Imf::DoubleAttribute>("sweep:nonfiniteSamples") != nullptr);
     CHECK(h.findTypedAttribute<Imf::IntAttribute>("sweep:spp") != nullptr);
+    // sweep:scene records the sampler as rendered (--spp 4 --seed 7), not the scene file's own.
+    auto* described = h.findTypedAttribute<Imf::StringAttribute>("sweep:scene");
+    REQUIRE(described != nullptr);
+    const json scene = json::parse(described->value());
+    CHECK(scene["sampler"]["spp"] == 4);
+    CHECK(scene["sampler"]["seed"] == 7);
   }
   // In the file: an opaque A (what a viewer or `oiiotool -o x.png` takes as alpha); read back by
   // Sweep (the post commands), it is dropped again, not treated as data.
@@ -159,4 +167,55 @@ TEST_CASE("PNG preview: libpng's bytes read back by OpenImageIO are the sRGB enc
   // A JPEG preview still goes through the module (and is written at all).
   write_png_preview(dir + "/p.jpg", rgb, 0.f);
   CHECK(read_image(dir + "/p.jpg").width == rgb.width);
+}
+
+TEST_CASE("outputs: a device, FIFO or planted symlink is never written through, a file-size limit is an error, a truncated plugin is refused", "[output][cli]") {
+  std::string dir = temp_dir("special_outputs");
+  // A FIFO (or a device) named as the output: refused before any work, and left as it was (the
+  // rename would have replaced it; as root, /dev/full became a regular file).
+  const std::string fifo = dir + "/out.exr";
+  REQUIRE(mkfifo(fifo.c_str(), 0600) == 0);
+  auto r = run_sweep("psf --size 17 --A 10 -o " + fifo);
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("exists and is not a regular file") != std::string::npos);
+  struct stat st {};
+  REQUIRE(::lstat(fifo.c_str(), &st) == 0);
+  CHECK(S_ISFIFO(st.st_mode));
+
+  // The temporary is created exclusively under a random name. Under the old name (the pid and a
+  // per-process counter) a symlink planted beforehand was followed and its target overwritten:
+  // plant one for each of this process's first 4096 counters, then write in-process.
+  const std::string victim = dir + "/victim.txt";
+  std::ofstream(victim) << "keep";
+  for (int k = 0; k < 4096; ++k)
+    REQUIRE(::symlink(victim.c_str(), (dir + "/.planted.tmp" + std::to_string(getpid()) + "_" + std::to_string(k) + ".exr").c_str()) == 0);
+  Image small(4, 4, {"Y"});
+  write_exr(dir + "/planted.exr", small);
+  std::ifstream in(victim);
+  std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(content == "keep");
+  REQUIRE(::lstat((dir + "/planted.exr").c_str(), &st) == 0);
+  CHECK(S_ISREG(st.st_mode));
+  CHECK(read_image(dir + "/planted.exr").width == 4);
+
+  // ulimit -f: SIGXFSZ would kill the process (exit 153) with the partial temporary left behind.
+  const std::string fs_dir = dir + "/fsize";
+  std::filesystem::create_directories(fs_dir);
+  r = run_sweep("render scenes/cornell_diffuse.json -o " + fs_dir + "/r.exr --spp 1 --set film.resolution=[16,16] --quiet", "prlimit --fsize=3000 -- ");
+  INFO(r.err);
+  CHECK(r.exit_code == 2);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  CHECK(std::filesystem::is_empty(fs_dir));
+
+  // A library cut short: dlopen would map segments past its end and die of SIGBUS (exit 135).
+  const std::string lib = dir + "/libcut.so";
+  {
+    std::ifstream whole(SWEEP_BINARY, std::ios::binary);  // a PIE: the same ELF layout as a library
+    std::string bytes(5000, '\0');
+    whole.read(bytes.data(), std::streamsize(bytes.size()));
+    std::ofstream(lib, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+  }
+  r = run_sweep("info scenes/cornell_diffuse.json --plugin " + lib);
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("truncated or damaged ELF file") != std::string::npos);
 }
