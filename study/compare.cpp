@@ -346,8 +346,15 @@ CompareResult compare_loaded(std::unique_ptr<Scene> base, const std::string& sce
   std::ostringstream csv;
   csv.precision(6);
   csv << "camera,region,psnr,ssim,shift_x,shift_y\n";
+  // Region names are object names, which may hold a comma, a quote or a newline: quoted as RFC 4180 has it.
+  auto field = [](const std::string& v) {
+    if (v.find_first_of(",\"\r\n") == std::string::npos) return v;
+    std::string q = "\"";
+    for (char ch : v) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+    return q + "\"";
+  };
   for (auto& r : result.rows)
-    csv << r.camera << "," << r.region << "," << std::fixed << std::setprecision(4) << r.psnr << "," << r.ssim << ","
+    csv << field(r.camera) << "," << field(r.region) << "," << std::fixed << std::setprecision(4) << r.psnr << "," << r.ssim << ","
         << r.shift_x << "," << r.shift_y << "\n";
   write_text_file(dir + "metrics.csv", csv.str());
   if (opts.contact_sheet) {

@@ -79,6 +79,14 @@ std::pair<std::string, uint64_t> hash_file(const std::string& path) {
 }
 
 
+// A folder of the dataset, made if missing: a file or a symlink loop in its place is the input's
+// fault (one line, exit 2), not an internal error.
+void make_folder(const std::string& path) {
+  std::error_code ec;
+  fs::create_directories(path, ec);
+  if (ec || !fs::is_directory(path, ec)) throw InputError(path + ": cannot create the folder: " + (ec ? ec.message() : "a file is in its place"));
+}
+
 json read_json_file(const std::string& path) { return parse_json_input(read_text_input(path, "dataset file"), path); }
 
 struct Dataset {
@@ -105,25 +113,59 @@ Dataset open_dataset_dir(const std::string& ds) {
   if (!d.info.contains("spec_file") || !d.info["spec_file"].is_string() || !d.info.contains("spec"))
     throw InputError(info_path + ": spec_file, spec: missing (not a dataset.json that sweep dataset plan wrote)");
   d.spec = dataset_spec_from_json(d.info["spec"], d.info["spec_file"].get<std::string>());
-  std::ifstream plan(ds + "/plan.jsonl");
-  if (!plan) throw InputError(ds + "/plan.jsonl: cannot read");
+  // The plan is streamed (10^7 items make ~5 GB), so it is checked to be a regular file first: a
+  // folder read as empty, and a link to /dev/zero read gigabytes.
+  const std::string plan_path = ds + "/plan.jsonl";
+  if (std::string problem = input_file_problem(plan_path); !problem.empty()) throw InputError(plan_path + ": " + problem);
+  std::ifstream plan(plan_path);
+  if (!plan) throw InputError(plan_path + ": cannot read");
   std::string line;
-  int n = 0;
+  int64_t n = 0;
+  std::set<int64_t> ids;
   while (std::getline(plan, line)) {
     ++n;
     if (line.empty()) continue;
+    // Every field is checked: an edited plan must fail here in one line, not index a shard that
+    // does not exist (a crash) or fail later as an internal error.
+    const std::string where = plan_path + ": line " + std::to_string(n) + ": ";
     json j;
     try {
       j = json::parse(line);
     } catch (const std::exception& e) {
-      throw InputError(ds + "/plan.jsonl: line " + std::to_string(n) + ": not JSON");
+      throw InputError(where + "not JSON");
     }
+    auto field = [&](const char* key) -> const json& {
+      if (!j.is_object() || !j.contains(key)) throw InputError(where + key + ": missing");
+      return j[key];
+    };
+    auto whole = [&](const char* key, uint64_t max) {
+      const json& v = field(key);
+      if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<int64_t>() >= 0))
+        throw InputError(where + key + ": expected a whole number, got " + v.dump().substr(0, 40));
+      if (v.get<uint64_t>() > max) throw InputError(where + key + ": " + v.dump() + " is out of range (at most " + std::to_string(max) + ")");
+      return v.get<uint64_t>();
+    };
     PlannedItem it;
-    it.id = j.at("id").get<int64_t>();
-    it.seed = j.at("seed").get<uint64_t>();
-    it.shard = j.at("shard").get<int>();
-    it.overrides = j.at("overrides").get<std::vector<std::string>>();
-    it.noise = j.at("noise");
+    it.id = int64_t(whole("id", uint64_t(1) << 53));
+    if (!ids.insert(it.id).second) throw InputError(where + "id: item " + std::to_string(it.id) + " is planned twice");
+    it.seed = whole("seed", uint64_t(1) << 53);
+    it.shard = int(whole("shard", uint64_t(d.shards - 1)));
+    const json& ov = field("overrides");
+    if (!ov.is_array()) throw InputError(where + "overrides: expected an array of strings");
+    for (const json& o : ov) {
+      if (!o.is_string()) throw InputError(where + "overrides: expected an array of strings");
+      it.overrides.push_back(o.get<std::string>());
+    }
+    const json& noise = field("noise");
+    const bool sigma_ok = noise.is_object() && noise.contains("gaussian_sigma") && noise["gaussian_sigma"].is_number() &&
+                          noise["gaussian_sigma"].get<double>() >= 0;
+    const bool photons_ok = noise.is_object() && noise.contains("poisson_photons") &&
+                            (noise["poisson_photons"].is_null() ||
+                             (noise["poisson_photons"].is_number() && noise["poisson_photons"].get<double>() > 0));
+    const bool seed_ok = noise.is_object() && noise.contains("seed") && noise["seed"].is_number_unsigned();
+    if (!sigma_ok || !photons_ok || !seed_ok)
+      throw InputError(where + "noise: expected {\"gaussian_sigma\": >= 0, \"poisson_photons\": null or > 0, \"seed\": a whole number}");
+    it.noise = noise;
     d.plan.push_back(std::move(it));
   }
   return d;
@@ -131,18 +173,49 @@ Dataset open_dataset_dir(const std::string& ds) {
 
 std::string manifest_path(const Dataset& d, int shard) { return d.dir + "/manifest/shard-" + std::to_string(shard) + ".jsonl"; }
 
-// id -> manifest line, of one shard's manifest (a torn last line, from a crash mid-append, is ignored).
-std::map<int64_t, json> read_manifest(const std::string& path) {
-  std::map<int64_t, json> out;
+// A manifest record as dataset render appends it: {"id": whole number, "files": {name: {"bytes":
+// whole number, "xxh64": 16 hex digits}}} with each name one of the item's four files.
+bool well_formed_record(const json& j) {
+  if (!j.is_object() || !j.contains("id") || !j["id"].is_number_unsigned() || !j.contains("files") || !j["files"].is_object())
+    return false;
+  static const std::set<std::string> kNames = {"blurred.exr", "sharp.exr", "psf.exr", "labels.json"};
+  for (auto& [name, f] : j["files"].items()) {
+    if (!kNames.count(name) || !f.is_object() || !f.contains("bytes") || !f["bytes"].is_number_unsigned() || !f.contains("xxh64") ||
+        !f["xxh64"].is_string() || f["xxh64"].get<std::string>().size() != 16 ||
+        f["xxh64"].get<std::string>().find_first_not_of("0123456789abcdef") != std::string::npos)
+      return false;
+  }
+  return true;
+}
+
+struct Manifest {
+  std::map<int64_t, json> records;  // id -> record
+  std::vector<int64_t> malformed;   // lines that are JSON but not a record (edited by hand)
+};
+
+// One shard's manifest. A line that is not JSON (a torn append, from a crash mid-write) is ignored;
+// a JSON line that is not a well-formed record is not trusted either (it names no files to stat or
+// hash), and verify reports it. Either way its item counts as not done and is rendered again.
+Manifest read_manifest(const std::string& path) {
+  Manifest out;
+  if (!input_file_problem(path).empty()) return out;  // none yet (or not a file: nothing is done)
   std::ifstream f(path);
   std::string line;
+  int64_t n = 0;
   while (std::getline(f, line)) {
+    ++n;
     if (line.empty()) continue;
+    json j;
     try {
-      json j = json::parse(line);
-      out[j.at("id").get<int64_t>()] = j;
+      j = json::parse(line);
     } catch (const std::exception&) {
+      continue;
     }
+    if (!well_formed_record(j)) {
+      out.malformed.push_back(n);
+      continue;
+    }
+    out.records[int64_t(j["id"].get<uint64_t>())] = j;
   }
   return out;
 }
@@ -193,7 +266,9 @@ double render_item_files(const DatasetSpec& spec, const PlannedItem& item, const
   if (!item.noise["poisson_photons"].is_null()) np.poisson_photons = item.noise["poisson_photons"].get<double>();
   np.seed = item.noise["seed"].get<uint64_t>();
   post::add_noise(blurred, np);
-  blurred.metadata["sweep:dataset.item"] = double(item.id);
+  // A noise level the spec allows can still overflow (a sigma of 1e300 gives inf everywhere).
+  if (std::string bad = first_nonfinite_pixel(blurred); !bad.empty())
+    throw InputError(folder + "/blurred.exr: not finite after the noise (" + bad + "); noise.gaussian_sigma or poisson_photons out of reach");
   write_exr(folder + "/blurred.exr", blurred);
 
   // The sharp ground truth: a pinhole, objects at t = 0; R, G, B at up to 64 spp (a pinhole's
@@ -336,16 +411,27 @@ void plan_dataset(const std::string& spec_file, const std::vector<std::string>& 
     json old = read_json_file(ds + "/dataset.json");
     throw InputError(ds + ": already holds a dataset plan (spec " + old.value("spec_hash", "?") + "); plan into a new folder");
   }
-  std::error_code ec;
-  fs::create_directories(ds, ec);
-  if (ec) throw InputError(ds + ": cannot create: " + ec.message());
   auto base = load_scene(spec.scene, spec.set);
   const std::string spec_text = spec.resolved.dump();
   char spec_hash[17];
   std::snprintf(spec_hash, sizeof spec_hash, "%016llx", (unsigned long long)XXH64(spec_text.data(), spec_text.size(), 0));
-  // The plan first, dataset.json last: a folder with dataset.json is a complete plan.
+  // The plan is built before the folder is made (10^7 items can exhaust memory), and a folder this
+  // call made is removed again if writing fails: a failed plan leaves nothing behind.
   std::string plan;
   for (int64_t id = 0; id < items; ++id) plan += plan_item(spec, id, opts.shards).to_json().dump() + "\n";
+  std::error_code ec;
+  const bool created = !fs::exists(ds, ec);
+  fs::create_directories(ds, ec);
+  if (ec) throw InputError(ds + ": cannot create: " + ec.message());
+  struct RemoveUnlessDone {
+    std::string dir;
+    bool active;
+    ~RemoveUnlessDone() {
+      std::error_code ignored;
+      if (active) fs::remove_all(dir, ignored);
+    }
+  } guard{ds, created};
+  // The plan first, dataset.json last: a folder with dataset.json is a complete plan.
   write_text_file(ds + "/plan.jsonl", plan);
   json info = {{"schema", kDatasetSchema},
                {"sweep_version", SWEEP_VERSION},
@@ -362,6 +448,7 @@ void plan_dataset(const std::string& spec_file, const std::vector<std::string>& 
                {"shard_rule", "shard = id % shards"}};
   if (opts.items) info["spec"]["items"] = items;
   write_text_file(ds + "/dataset.json", info.dump(2) + "\n");
+  guard.active = false;
 }
 
 std::optional<int> shard_from_environment() {
@@ -387,8 +474,8 @@ RenderShardResult render_dataset(const std::string& ds, const RenderShardOptions
                        d.info.value("scene_hash", "") + "); plan a new dataset");
   }
   const std::string items_dir = ds + "/items";
-  fs::create_directories(items_dir);
-  fs::create_directories(ds + "/manifest");
+  make_folder(items_dir);
+  make_folder(ds + "/manifest");
   remove_stale_temporaries(items_dir);
   const std::string host = host_name();
 
@@ -396,7 +483,7 @@ RenderShardResult render_dataset(const std::string& ds, const RenderShardOptions
   std::map<int, std::set<int64_t>> done;
   for (int k = 0; k < d.shards; ++k)
     if (!opts.shard || *opts.shard == k)
-      for (auto& [id, line] : read_manifest(manifest_path(d, k))) done[k].insert(id);
+      for (auto& [id, line] : read_manifest(manifest_path(d, k)).records) done[k].insert(id);
   RenderShardResult res;
   for (const PlannedItem& it : d.plan)
     if (!opts.shard || *opts.shard == it.shard) {
@@ -442,7 +529,7 @@ RenderShardResult render_dataset(const std::string& ds, const RenderShardOptions
         }
         {
           ManifestLock lock(mpath);
-          if (read_manifest(mpath).count(it.id)) {  // another worker finished it first
+          if (read_manifest(mpath).records.count(it.id)) {  // another worker finished it first
             tmp_folder.reset();  // drops our copy
           } else {
             if (!tmp.empty()) {
@@ -505,7 +592,7 @@ DatasetStatus dataset_status(const std::string& ds) {
   std::vector<std::map<int64_t, json>> manifests;
   for (int k = 0; k < d.shards; ++k) {
     out.shards[k].shard = k;
-    manifests.push_back(read_manifest(manifest_path(d, k)));
+    manifests.push_back(read_manifest(manifest_path(d, k)).records);
   }
   for (const PlannedItem& it : d.plan) {
     ShardStatus& s = out.shards[size_t(it.shard)];
@@ -536,8 +623,11 @@ VerifyResult verify_dataset(const std::string& ds) {
   VerifyResult out;
   std::set<int64_t> planned;
   for (auto& it : d.plan) planned.insert(it.id);
-  for (int k = 0; k < d.shards; ++k)
-    for (auto& [id, line] : read_manifest(manifest_path(d, k))) {
+  for (int k = 0; k < d.shards; ++k) {
+    const Manifest manifest = read_manifest(manifest_path(d, k));
+    for (int64_t line : manifest.malformed)
+      out.problems.push_back(manifest_path(d, k) + ": line " + std::to_string(line) + ": not a manifest record (its item counts as not done)");
+    for (auto& [id, line] : manifest.records) {
       ++out.items;
       if (!planned.count(id)) out.problems.push_back("item " + item_name(id) + ": in shard-" + std::to_string(k) + ".jsonl but not in the plan");
       for (auto& [name, f] : line["files"].items()) {
@@ -553,6 +643,7 @@ VerifyResult verify_dataset(const std::string& ds) {
         }
       }
     }
+  }
   return out;
 }
 
@@ -572,7 +663,7 @@ std::string write_slurm_script(const std::string& ds, const std::string& sweep_b
   for (char c : abs_ds)
     if (c == '\n' || c == '\r' || c == ' ' || c == '%')
       throw InputError(ds + ": the dataset path holds a space, newline or %, which #SBATCH --output cannot take");
-  fs::create_directories(ds + "/slurm/logs");
+  make_folder(ds + "/slurm/logs");
   std::string array = "0-";  // appended: GCC 12's -Wrestrict misfires on "literal" + string (PR 105329)
   array += std::to_string(d.shards - 1);
   if (opts.parallel) {

@@ -50,11 +50,29 @@ Distribution parse_distribution(const json& v, const std::string& file, const st
   d.a = arg[0].get<double>(), d.b = arg[1].get<double>();
   if (!std::isfinite(d.a) || !std::isfinite(d.b)) fail(file, p, "bounds must be finite");
   if (!(d.a <= d.b)) fail(file, p, "empty range: a must not exceed b");
+  // [-1e308, 1e308] drew NaN (b - a overflows), which became a "null" override.
+  if (!std::isfinite(d.b - d.a)) fail(file, p, "range too wide: b - a overflows a double");
   if (d.kind == Distribution::Kind::LogUniform && !(d.a > 0)) fail(file, p, "log_uniform needs a > 0");
   if (d.kind == Distribution::Kind::IntUniform) {
     if (d.a != std::floor(d.a) || d.b != std::floor(d.b)) fail(file, p, "int_uniform bounds must be integers");
     if (std::abs(d.a) > 1e15 || std::abs(d.b) > 1e15) fail(file, p, "int_uniform bounds must lie within +-1e15");
   }
+  return d;
+}
+
+// A distribution whose every value must be a finite number (a speed, an angle, a noise level): a
+// constant or a choice that is a string or an array would otherwise only fail once an item is
+// drawn or rendered, as an internal error. `null_allowed`: null is a value too (no Poisson noise).
+Distribution parse_number_distribution(const json& v, const std::string& file, const std::string& path, bool null_allowed = false) {
+  Distribution d = parse_distribution(v, file, path);
+  auto check = [&](const json& x, const std::string& p) {
+    if (null_allowed && x.is_null()) return;
+    if (!x.is_number() || !std::isfinite(x.get<double>()))
+      fail(file, p, std::string("expected a number") + (null_allowed ? " or null" : "") + ", got " + x.dump().substr(0, 40));
+  };
+  if (d.kind == Distribution::Kind::Constant) check(d.constant, path);
+  if (d.kind == Distribution::Kind::Choice)
+    for (size_t i = 0; i < d.choices.size(); ++i) check(d.choices[i], path + ".choice[" + std::to_string(i) + "]");
   return d;
 }
 
@@ -134,18 +152,16 @@ DatasetSpec dataset_spec_from_json(json j, const std::string& file) {
   // At most 10^7 items: plan.jsonl holds a line of ~0.5 kB per item (5 GB at the limit).
   s.items = int64_t(p.get_number("items", std::nullopt, Range::between(1, 1e7)));
   if (double(s.items) != p.raw()["items"].get<double>()) p.fail("items", "expected a whole number");
-  double root = p.get_number("root_seed", 0.0, Range::between(0, 9007199254740992.0));
-  if (root != std::floor(root)) p.fail("root_seed", "expected a whole number");
-  s.root_seed = uint64_t(root);
+  s.root_seed = p.get_seed("root_seed", 0);
   if (p.has("spp")) s.spp = parse_distribution(p.get_json("spp"), file, "spp");
   if (p.has("resolution")) s.resolution = parse_distribution(p.get_json("resolution"), file, "resolution");
   if (p.has("bokeh")) s.bokeh = parse_distribution(p.get_json("bokeh"), file, "bokeh");
   s.noise_sigma.constant = 1e-3;
   if (p.has("noise")) {
     Params np = p.child("noise");
-    if (np.has("gaussian_sigma")) s.noise_sigma = parse_distribution(np.get_json("gaussian_sigma"), file, "noise.gaussian_sigma");
+    if (np.has("gaussian_sigma")) s.noise_sigma = parse_number_distribution(np.get_json("gaussian_sigma"), file, "noise.gaussian_sigma");
     if (np.has("poisson_photons") && !np.raw()["poisson_photons"].is_null())
-      s.poisson_photons = parse_distribution(np.get_json("poisson_photons"), file, "noise.poisson_photons");
+      s.poisson_photons = parse_number_distribution(np.get_json("poisson_photons"), file, "noise.poisson_photons", true);
     else if (np.has("poisson_photons"))
       np.get_json("poisson_photons");
     np.check_unused();
@@ -187,8 +203,8 @@ DatasetSpec dataset_spec_from_json(json j, const std::string& file) {
         fail(file, op, "the base scene's object has no placement (the spec varies placement.s and .m)");
       Params orp(it.value(), file, op);
       if (orp.has("s")) r.s = parse_distribution(orp.get_json("s"), file, op + ".s");
-      if (orp.has("speed")) r.speed = parse_distribution(orp.get_json("speed"), file, op + ".speed");
-      if (orp.has("direction_deg")) r.direction_deg = parse_distribution(orp.get_json("direction_deg"), file, op + ".direction_deg");
+      if (orp.has("speed")) r.speed = parse_number_distribution(orp.get_json("speed"), file, op + ".speed");
+      if (orp.has("direction_deg")) r.direction_deg = parse_number_distribution(orp.get_json("direction_deg"), file, op + ".direction_deg");
       if (orp.has("raster")) {
         const json& ra = orp.get_json("raster");
         if (!ra.is_array() || ra.size() != 2) orp.fail("raster", "expected [x, y], each a value or a distribution");

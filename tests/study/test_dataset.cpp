@@ -356,6 +356,14 @@ TEST_CASE("dataset: a bad spec fails at plan with one line and writes nothing", 
       {"--set items=0", "items"},
       // Item 0 draws "disc" with this seed; the validation's items at every choice reach the second.
       {"--set 'bokeh={\"choice\":[\"disc\",\"fisheye\"]}' --set root_seed=1", "fisheye"},
+      // Values that would only fail when drawn or rendered (as internal errors, exit 1) before.
+      {"--set objects.yellow_fish.speed=fast", "objects.yellow_fish.speed: expected a number"},
+      {"--set 'objects.yellow_fish.direction_deg=[1,2]'", "objects.yellow_fish.direction_deg: expected a number"},
+      {"--set 'noise.gaussian_sigma={\"choice\":[0.001,\"a\"]}'", "noise.gaussian_sigma.choice[1]: expected a number"},
+      {"--set 'noise.poisson_photons={\"a\":1,\"b\":2}'", "noise.poisson_photons: expected a number or null"},
+      {"--set 'objects.yellow_fish.s={\"uniform\":[-1e308,1e308]}'", "range too wide"},
+      // 2^53 + 1: a double would round it to 2^53 and record a seed the spec does not hold.
+      {"--set root_seed=9007199254740993", "root_seed: expected an integer from 0 to 2^53"},
   };
   for (const Case& c : cases) {
     const std::string out = dir + "/out";
@@ -387,4 +395,67 @@ TEST_CASE("dataset: the Slurm script is a throttled, requeueable job array over 
   CHECK(s.find("#SBATCH --partition=debug") != std::string::npos);
   CHECK(s.find("dataset render") != std::string::npos);
   CHECK(test::run_sweep("dataset slurm " + ds + " --time 'x;rm'").exit_code == 2);
+}
+
+TEST_CASE("dataset: an edited plan or manifest is a one-line error or a reported problem, never a crash or an internal error", "[dataset]") {
+  const std::string dir = test::temp_dir("dataset_tampered");
+  const std::string spec = write_spec(dir, 2);
+  const std::string ds = dir + "/ds";
+  REQUIRE(run("dataset plan " + spec + " -o " + ds + " --shards 2") == 0);
+  std::ifstream in(ds + "/plan.jsonl");
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  REQUIRE(lines.size() == 2);
+  auto write_plan = [&](const std::string& first) {
+    std::ofstream(ds + "/plan.jsonl") << first << "\n" << lines[1] << "\n";
+  };
+  auto edited = [&](const std::string& key, const json& value) {
+    json j = json::parse(lines[0]);
+    j[key] = value;
+    return j.dump();
+  };
+  struct Case {
+    std::string first_line, expect;
+  } cases[] = {
+      {edited("shard", 99999), "plan.jsonl: line 1: shard: 99999 is out of range (at most 1)"},  // indexed past the shards: a segfault
+      {edited("shard", -7), "plan.jsonl: line 1: shard: expected a whole number"},
+      {edited("id", "zero"), "plan.jsonl: line 1: id: expected a whole number"},
+      {edited("id", 1), "plan.jsonl: line 2: id: item 1 is planned twice"},
+      {edited("noise", {{"gaussian_sigma", "abc"}}), "plan.jsonl: line 1: noise: expected"},
+      {edited("overrides", {1, 2}), "plan.jsonl: line 1: overrides: expected an array of strings"},
+      {"[1, 2]", "plan.jsonl: line 1: id: missing"},
+  };
+  for (const Case& c : cases) {
+    write_plan(c.first_line);
+    // Every command reads the plan through open_dataset_dir, which loads the spec's scenes (seconds):
+    // all three on the crash that was, verify on the rest.
+    std::vector<const char*> cmds = {"verify"};
+    if (&c == &cases[0]) cmds = {"status", "verify", "render"};
+    for (const char* cmd : cmds) {
+      auto r = test::run_sweep_bounded(std::string("dataset ") + cmd + " " + ds + (std::string(cmd) == "render" ? " --quiet" : ""));
+      INFO(cmd << " with line 1 = " << c.first_line << " -> exit " << r.exit_code << ": " << r.err);
+      CHECK(r.exit_code == 2);
+      CHECK(r.err.find(c.expect) != std::string::npos);
+      CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    }
+  }
+  write_plan(lines[0]);
+  // A manifest line that is JSON but not a record (a file name that climbs out of the item, bytes
+  // that are not a number) is not trusted: nothing outside the item is hashed, and verify says so.
+  fs::create_directories(ds + "/manifest");
+  std::ofstream(ds + "/manifest/shard-0.jsonl")
+      << R"({"id": 0, "files": {"../../../../etc/hostname": {"bytes": 1, "xxh64": "0000000000000000"}}})" << "\n";
+  auto r = test::run_sweep("dataset verify " + ds);
+  INFO(r.out << r.err);
+  CHECK(r.exit_code == 1);
+  CHECK(r.err.find("manifest/shard-0.jsonl: line 1: not a manifest record") != std::string::npos);
+  CHECK((r.out + r.err).find("hostname") == std::string::npos);
+  r = test::run_sweep("dataset status " + ds);
+  CHECK(r.exit_code == 0);
+  // A file where the items folder belongs: one line, exit 2 (it was an internal error).
+  fs::remove_all(ds + "/items");
+  std::ofstream(ds + "/items") << "not a folder";
+  r = test::run_sweep_bounded("dataset render " + ds + " --quiet");
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("items: cannot create the folder") != std::string::npos);
 }
