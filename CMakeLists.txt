@@ -212,6 +212,9 @@ if(pybind11_FOUND)
   file(GLOB SWEEP_PYTHON_SOURCES CONFIGURE_DEPENDS python/*.cpp)
   pybind11_add_module(sweep_python NO_EXTRAS ${SWEEP_PYTHON_SOURCES})
   target_link_libraries(sweep_python PRIVATE sweep_core)
+  # A value of the wrong type is then named with its types ("instance of type float to C++ type
+  # int"), not only "Unable to cast Python instance".
+  target_compile_definitions(sweep_python PRIVATE PYBIND11_DETAILED_ERROR_MESSAGES)
   add_dependencies(sweep_python sweep_oiio)
   set_target_properties(sweep_python PROPERTIES OUTPUT_NAME sweep LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python
     BUILD_RPATH "\$ORIGIN/..")

@@ -37,6 +37,7 @@ CommandRegistration reg("convolve", "Blur an image with a PSF (circular or padde
       img.set_plane(c, convolve_plane(Plane(img.width, img.height, img.plane(c)), psf, b).px);
     img.metadata["sweep:convolve.psf"] = o->psf;
     img.metadata["sweep:convolve.boundary"] = boundary_name(b);
+    require_finite_result(img, o->output);
     write_exr(o->output, img);
     return kExitOk;
   };

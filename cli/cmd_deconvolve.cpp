@@ -34,7 +34,7 @@ CommandRegistration reg("deconvolve", "Deconvolve an image with a PSF (Wiener or
   app.add_option("--prior", o->prior, "Wiener image prior: constant | powerlaw")->capture_default_str();
   auto* nsr = app.add_option("--nsr", o->nsr, "Constant prior: noise-to-signal power ratio K");
   auto* sigma = app.add_option("--noise-sigma", o->noise_sigma, "Std of the white noise in [0,1] units");
-  auto* gamma = app.add_option("--gamma", o->gamma, "Power-law prior: fixed exponent (default: fitted)");
+  auto* gamma = app.add_option("--gamma", o->gamma, "Power-law prior: fixed exponent")->default_str("fitted");
   app.add_option("--boundary", o->boundary, "periodic | pad | taper")->capture_default_str();
   app.add_option("--iterations", o->iterations, "Richardson-Lucy iterations")->capture_default_str();
   app.add_option("--threads", o->threads, "FFT threads (0: all cores)")->check(in_range(0, kMaxThreads));
@@ -68,6 +68,7 @@ CommandRegistration reg("deconvolve", "Deconvolve an image with a PSF (Wiener or
     Plane psf = read_psf(o->psf);
     Image out = deconvolve_image(blurred, psf, d);
     out.metadata["sweep:deconvolve.psf"] = o->psf;
+    require_finite_result(out, o->output);
     write_exr(o->output, out);
     return kExitOk;
   };

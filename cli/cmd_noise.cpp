@@ -31,6 +31,7 @@ CommandRegistration reg("noise", "Add Gaussian (and Poisson) noise, deterministi
     require_output_file(o->output, "--output", {".exr"});
     Image img = read_input_image(o->input);
     add_noise(img, p);
+    require_finite_result(img, o->output);
     write_exr(o->output, img);
     return kExitOk;
   };

@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -116,6 +117,11 @@ Image image_from_array(py::handle obj, std::optional<std::vector<std::string>> c
   std::vector<std::string> ch = channels ? *channels : default_channels(c);
   if (int(ch.size()) != c)
     throw py::value_error("channels: " + std::to_string(ch.size()) + " names for " + std::to_string(c) + " channels");
+  // An EXR holds a channel name once: ["R", "R"] would write and read back as one channel.
+  for (size_t i = 0; i < ch.size(); ++i) {
+    if (ch[i].empty() || ch[i].find('\0') != std::string::npos) throw py::value_error("channels: a name is empty or holds a NUL");
+    if (std::find(ch.begin(), ch.begin() + long(i), ch[i]) != ch.begin() + long(i)) throw py::value_error("channels: \"" + ch[i] + "\" named twice");
+  }
   Image img(w, h, ch);
   std::copy(a.data(), a.data() + img.data.size(), img.data.begin());
   return img;
@@ -125,6 +131,18 @@ Image image_from_array(py::handle obj, std::optional<std::vector<std::string>> c
 Image as_image(py::handle obj) {
   if (py::isinstance<PyImage>(obj)) return obj.cast<PyImage&>().img;
   return image_from_array(obj, std::nullopt);
+}
+
+// as_image for the post functions, which refuse a NaN or infinite value as the CLI does for its
+// input files (one NaN spreads through every FFT), and check their results the same way.
+Image finite_image(py::handle obj, const std::string& name) {
+  Image img = as_image(obj);
+  if (std::string bad = first_nonfinite_pixel(img); !bad.empty()) throw py::value_error(name + ": " + bad);
+  return img;
+}
+void require_finite_result(const Image& img) {
+  if (std::string bad = first_nonfinite_pixel(img); !bad.empty())
+    throw py::value_error("the result is not finite (" + bad + "): the inputs' values overflow float arithmetic");
 }
 
 // A result shaped like the input: an Image object for an Image, an array (same dimensions) for an array.
@@ -211,7 +229,9 @@ py::handle g_scene_error;  // sweep.SceneError (a reference held for the process
 
 // "file: json.path: message" (error.h located()) split into its parts; the JSON path only where
 // the text before the next ": " looks like one.
-[[noreturn]] void raise_scene_error(const std::string& msg, const std::string& file) {
+[[noreturn]] void raise_scene_error(const std::string& raw, const std::string& file) {
+  // A message may quote a file's raw bytes, which are not always UTF-8 (Python's str must be).
+  const std::string msg = printable_line(raw);
   std::string rest = msg;
   py::object f = py::none(), path = py::none();
   if (!file.empty() && rest.rfind(file + ": ", 0) == 0) {
@@ -254,7 +274,9 @@ py::object load_scene_py(py::object src, py::object overrides, std::optional<std
       py::gil_scoped_release release;
       s = load_scene_json(std::move(j), name, sets);
     } else {
-      name = py::str(py::module_::import("os").attr("fspath")(src));
+      // fsdecode: a str, a bytes path or an os.PathLike (str(b"x") would be the text "b'x'").
+      name = py::str(py::module_::import("os").attr("fsdecode")(src));
+      if (name.find('\0') != std::string::npos) throw py::value_error("path: holds a NUL byte");
       py::gil_scoped_release release;
       s = load_scene(name, sets);
     }
@@ -331,8 +353,8 @@ py::object render_py(py::object scene_obj, std::optional<long long> spp, std::op
 }
 
 void write_py(PyImage& p, const std::string& path, py::object preview, py::object exposure, std::optional<bool> half) {
-  require_output_directory(path, "path");
-  if (std::filesystem::path(path).extension() != ".exr") throw py::value_error(path + ": output must be an .exr file");
+  // The CLI's rule for output names (any case of .exr; an existing device or FIFO is refused).
+  require_output_file(path, "path", {".exr"});
   WriteOptions wo;
   wo.pixel_type = half.value_or(p.half) ? PixelType::Half : PixelType::Float;
   if (py::isinstance<py::str>(exposure) && exposure.cast<std::string>() == "auto") wo.auto_exposure = true;
@@ -344,7 +366,7 @@ void write_py(PyImage& p, const std::string& path, py::object preview, py::objec
   bool rgb = p.img.channel_index("R") >= 0 && p.img.channel_index("G") >= 0 && p.img.channel_index("B") >= 0;
   if (py::isinstance<py::str>(preview)) {
     std::string pv = preview.cast<std::string>();
-    require_output_directory(pv, "preview");
+    require_output_file(pv, "preview", {".png", ".jpg", ".jpeg"});
     wo.preview = pv;
   } else if (preview.cast<bool>() && p.has_beauty && rgb) {
     wo.preview = std::filesystem::path(path).replace_extension(".png").string();
@@ -382,9 +404,10 @@ py::object deconvolve_py(py::object image, py::object psf, const std::string& me
     if (d.wiener.prior == post::PriorKind::PowerLaw && !d.wiener.noise_sigma)
       throw py::value_error("prior \"powerlaw\" needs noise_sigma=S");
   }
-  d.rl_iterations = count_in("iterations", iterations, 1, 1 << 30);
+  // The CLI's cap: each iteration is 4 FFTs, and the call cannot be interrupted.
+  d.rl_iterations = count_in("iterations", iterations, 1, 10000);
   int nthreads = count_in("threads", threads, 0, kMaxThreads);
-  Image in = as_image(image);
+  Image in = finite_image(image, "image");
   post::Plane p = psf_plane(psf);
   Image out;
   {
@@ -393,6 +416,7 @@ py::object deconvolve_py(py::object image, py::object psf, const std::string& me
     FftThreads fft_threads(nthreads);
     out = post::deconvolve_image(in, p, d);
   }
+  require_finite_result(out);
   return like_input(image, std::move(out));
 }
 
@@ -400,7 +424,7 @@ py::object convolve_py(py::object image, py::object psf, const std::string& boun
   post::Boundary b = post::parse_boundary(boundary, "boundary");
   if (b == post::Boundary::Taper) throw py::value_error("boundary: taper is a deconvolution boundary; use periodic or pad");
   int nthreads = count_in("threads", threads, 0, kMaxThreads);
-  Image img = as_image(image);
+  Image img = finite_image(image, "image");
   post::Plane p = psf_plane(psf);
   {
     py::gil_scoped_release release;
@@ -410,6 +434,7 @@ py::object convolve_py(py::object image, py::object psf, const std::string& boun
       img.set_plane(c, post::convolve_plane(post::Plane(img.width, img.height, img.plane(c)), p, b).px);
   }
   img.metadata["sweep:convolve.boundary"] = post::boundary_name(b);
+  require_finite_result(img);
   return like_input(image, std::move(img));
 }
 
@@ -419,18 +444,19 @@ py::object noise_py(py::object image, double gaussian, std::optional<double> poi
   if (poisson) p.poisson_photons = finite_positive("poisson", *poisson);
   if (seed < 0 || seed > kMaxSeed) throw py::value_error("seed: " + std::to_string(seed) + " not in [0, 2^53]");
   p.seed = uint64_t(seed);
-  Image img = as_image(image);
+  Image img = finite_image(image, "image");
   {
     py::gil_scoped_release release;
     post::add_noise(img, p);
   }
+  require_finite_result(img);
   return like_input(image, std::move(img));
 }
 
 // cmd_metrics.cpp, on arrays: Image objects pair channels by name as the CLI does, arrays by position.
 py::object metrics_py(py::object result, py::object reference, bool do_register, long long crop_arg) {
   if (crop_arg < 0) throw py::value_error("crop: expected a pixel count >= 0, got " + std::to_string(crop_arg));
-  Image res = as_image(result), ref = as_image(reference);
+  Image res = finite_image(result, "result"), ref = finite_image(reference, "reference");
   const bool by_name = py::isinstance<PyImage>(result) && py::isinstance<PyImage>(reference);
   if (res.width != ref.width || res.height != ref.height)
     throw py::value_error("result: size " + std::to_string(res.width) + "x" + std::to_string(res.height) +
@@ -569,9 +595,16 @@ class SceneError(ValueError):
     try {
       if (e) std::rethrow_exception(e);
     } catch (const InputError& x) {
-      PyErr_SetString(PyExc_ValueError, x.what());
+      PyErr_SetString(PyExc_ValueError, printable_line(x.what()).c_str());
     } catch (const std::invalid_argument& x) {
-      PyErr_SetString(PyExc_ValueError, x.what());
+      PyErr_SetString(PyExc_ValueError, printable_line(x.what()).c_str());
+    } catch (const py::cast_error& x) {
+      // A value of the wrong type met inside a function (psf(size=17.5), an overrides list of
+      // numbers): bad input like any other, not a RuntimeError.
+      PyErr_SetString(PyExc_ValueError, printable_line(x.what()).c_str());
+    } catch (const json::exception& x) {
+      // What the JSON library refuses in a dict scene (a lone surrogate is not UTF-8).
+      PyErr_SetString(PyExc_ValueError, printable_line(x.what()).c_str());
     }
   });
 
@@ -688,7 +721,7 @@ class SceneError(ValueError):
         }, py::arg("path"), "An image file (EXR or any format OpenImageIO reads) as an Image");
   m.def("write_exr", [](const std::string& path, py::object array, std::optional<std::vector<std::string>> channels,
                         py::object metadata, bool half) {
-          require_output_directory(path, "path");
+          require_output_file(path, "path", {".exr"});
           Image img;
           if (py::isinstance<PyImage>(array) && !channels) img = array.cast<PyImage&>().img;
           else img = image_from_array(array, channels);

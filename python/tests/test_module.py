@@ -6,6 +6,7 @@ failure."""
 import glob
 import json
 import os
+import stat
 import subprocess
 import threading
 import time
@@ -55,7 +56,9 @@ def test_render_matches_cli(small_render, tmp_path):
     md = img.metadata
     assert md["sweep:spp"] == 4 and md["sweep:seed"] == 3
     assert md["sweep:sceneHash"] == ref.metadata["sweep:sceneHash"]
-    assert md["sweep:scene"] == scene.info() and [o["name"] for o in md["sweep:objects"]] == [
+    # sweep:scene is the scene as `info` describes it, with the sampler it was rendered with.
+    rendered_as = dict(scene.info(), sampler={"spp": 4, "seed": 3})
+    assert md["sweep:scene"] == rendered_as and [o["name"] for o in md["sweep:objects"]] == [
         o["name"] for o in scene.info()["objects"]]
     # .write is `sweep render`'s writer: EXR and preview, and the EXR reads back identical.
     img.write(str(tmp_path / "py.exr"))
@@ -173,12 +176,33 @@ def test_bad_arguments(small_render):
         lambda: sweep.write_exr("/nonexistent_dir/x.exr", np.zeros((4, 4), np.float32)),
         lambda: sweep.write_exr("x.exr", np.zeros((4, 4, 2), np.float32), channels=["A"]),
         lambda: img.write("x.png"),
+        # The CLI's rules for outputs and inputs, which the module once skipped:
+        lambda: sweep.write_exr(str(small_render[3] / "x.png"), np.zeros((4, 4), np.float32)),  # EXR bytes under .png
+        lambda: img.write(str(small_render[3] / "y.exr"), preview=str(small_render[3] / "p.exr")),
+        lambda: sweep.write_exr(str(small_render[3] / "fifo.exr"), np.zeros((4, 4), np.float32)),  # a FIFO, made below
+        lambda: sweep.convolve(np.full((8, 8), np.nan, np.float32), np.ones((3, 3))),
+        lambda: sweep.metrics(np.full((16, 16), np.inf, np.float32), np.zeros((16, 16), np.float32)),
+        lambda: sweep.add_noise(np.zeros((8, 8), np.float32), 1e300, seed=0),  # overflows to inf
+        lambda: sweep.deconvolve(img, np.ones((3, 3)), method="rl", iterations=10001),
+        lambda: sweep.write_exr(str(small_render[3] / "rr.exr"), np.zeros((4, 4, 2), np.float32), channels=["R", "R"]),
+        lambda: sweep.load_scene(CORNELL + "\0.json"),
+        lambda: sweep.psf(size=17.5),  # a type pybind11 cannot cast: ValueError, not RuntimeError
+        lambda: sweep.load_scene(CORNELL, [1, 2]),
     ]
+    os.mkfifo(small_render[3] / "fifo.exr")
     for f in bad:
         with pytest.raises(ValueError):
             f()
     with pytest.raises(FileNotFoundError):
         sweep.read_exr("/nonexistent_dir/x.exr")
+    assert stat.S_ISFIFO(os.lstat(small_render[3] / "fifo.exr").st_mode)  # not replaced by a file
+    assert sweep.load_scene(os.fsencode(CORNELL), overrides=SMALL).file == CORNELL  # a bytes path is a path
+    # A message quoting bytes that are not UTF-8 is still a SceneError (escaped), not a UnicodeDecodeError.
+    bad_utf8 = small_render[3] / "utf.json"
+    bad_utf8.write_bytes(b'{"film": {"resolution": [8, 8]}, "camera": {"type": "pinhole"}, "objects": [{"name": "a\xffb"}]}')
+    with pytest.raises(sweep.SceneError) as e:
+        sweep.load_scene(str(bad_utf8))
+    assert "\\xff" in str(e.value)
 
 
 def test_write_read_exr(tmp_path):
