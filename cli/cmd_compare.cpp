@@ -61,7 +61,7 @@ int run(const Opts& o) {
   return kExitOk;
 }
 
-CommandRegistration reg("compare", "Render, deconvolve and score disc, bowl and normal cameras on one scene", [](CLI::App& app) {
+CommandRegistration reg("compare", "Render, deconvolve and score normal, disc, bowl and clipped-bowl cameras on one scene", [](CLI::App& app) {
   auto o = std::make_shared<Opts>();
   app.add_option("scene", o->scene, "Scene file with a focus_sweep camera")->required();
   app.add_option("-o,--output", o->outdir, "Output folder (created; finished renders in it are reused)")->required();
@@ -69,10 +69,10 @@ CommandRegistration reg("compare", "Render, deconvolve and score disc, bowl and 
   app.add_option("--spp", o->spp, "Samples per pixel, even (two seeds of spp/2)")->check(in_range(2, 1 << 30))->default_str("scene");
   app.add_option("--seed", o->seed, "Sampler seed (the second half uses seed + 1)")->check(in_range(0, kMaxSeed - 1))->default_str("scene");
   app.add_option("--noise-sigma", o->noise_sigma, "Gaussian sensor noise std, [0,1] units")->capture_default_str();
-  app.add_option("--poisson", o->poisson, "Shot noise: photons at pixel value 1")->type_name("PHOTONS");
+  app.add_option("--poisson", o->poisson, "Shot noise: photons at pixel value 1")->type_name("PHOTONS")->default_str("none");
   app.add_option("--noise-seed", o->noise_seed, "Seed of the sensor noise")->check(in_range(0, kMaxSeed))->capture_default_str();
   app.add_option("--focus-object", o->focus_object, "Object the normal camera focuses on")->default_str("sweep centre");
-  app.add_flag("--register", o->do_register, "Score each region after aligning it by phase correlation (reports the shift removed)");
+  app.add_flag("--register", o->do_register, "Score each region after aligning it to the truth by the shift that minimises its MSE (reports the shift removed)");
   app.add_option("--crop", o->crop, "Border pixels left out of every score")->check(in_range(0, 1 << 20))->capture_default_str();
   app.add_flag("--no-psf-check", o->no_psf_check, "Skip the rendered point-source check of each PSF");
   app.add_option("--psf-check-spp", o->psf_check_spp, "Samples per pixel of the point-source check")->check(in_range(2, 1 << 30))->capture_default_str();

@@ -97,7 +97,7 @@ CommandRegistration reg("dataset", "Plan, render, check and verify EXR blur data
   ve->add_option("ds", o->ds, "Dataset folder")->required();
   auto* sl = app.add_subcommand("slurm", "Write DS/slurm/render.sbatch (a job array over the shards); --submit runs sbatch");
   sl->add_option("ds", o->ds, "Dataset folder")->required();
-  sl->add_option("--parallel", o->parallel, "At most P array tasks at once (%P)")->check(in_range(1, 1000000));
+  sl->add_option("--parallel", o->parallel, "At most P array tasks at once (%P)")->check(in_range(1, 1000000))->default_str("no limit");
   sl->add_option("--time", o->time, "Time limit per task")->capture_default_str();
   sl->add_option("--partition", o->partition, "Slurm partition");
   sl->add_option("--cpus-per-task", o->cpus, "CPUs per array task")->check(in_range(1, 4096));

@@ -93,7 +93,7 @@ CommandRegistration reg("mtf", "Focus-sweep squared MTFs and the paper's figures
   app.add_option("--w", o->w, "Sweep speed (slope per second)");
   app.add_option("--T", o->T, "Exposure (seconds)");
   app.add_option("--S", o->S, "Depth range: |s| <= S/2");
-  app.add_option("--M", o->M, "Motion range: |m| <= M/2 (default Aw/sqrt(3) for disc, Aw otherwise)");
+  app.add_option("--M", o->M, "Motion range: |m| <= M/2 (default Aw/sqrt(3) for disc, Aw otherwise)")->type_name("NUMBER")->default_str("auto");
   app.add_option("--f", o->f, "Spatial frequency |f| (cycles per pixel)");
   app.add_option("--f-angle", o->angle, "Direction of f (degrees from +x)");
   app.add_option("--rho", o->rho, "Use the sub-range |s| <= rho*S/2, |m| <= rho*M/2");

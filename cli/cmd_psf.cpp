@@ -66,7 +66,7 @@ CommandRegistration reg("psf", "Analytic focus-sweep PSF of a bokeh (paper Eq. 1
     Image img = render_psf(p);
     write_exr(o->out, img);
     std::cerr << "psf: " << o->out << " (" << p.width << "x" << p.height << ", "
-              << img.metadata["sweep:psf.time_steps"] << " time steps, captured fraction "
+              << img.metadata["sweep:psf.time_steps"] << " time nodes (two a step), captured fraction "
               << img.metadata["sweep:psf.captured_fraction"] << ")\n";
     return kExitOk;
   };

@@ -83,8 +83,9 @@ CommandRegistration reg("render", "Render a scene file to EXR (and a PNG preview
   app.add_option("--threads", o->threads, "Worker threads (0 or absent: all cores)")->check(in_range(0, kMaxThreads));
   app.add_option("--set", o->sets, "Override a scene value by its JSON path, e.g. camera.fov=30")->take_all();
   app.add_flag("--quiet", o->quiet, "No progress or summary output");
-  app.add_option("--preview", o->preview, "PNG preview path")->default_str("OUT.png");
-  app.add_flag("--no-preview", o->no_preview, "Do not write a PNG preview");
+  auto* preview = app.add_option("--preview", o->preview, "PNG preview path")->default_str("OUT.png");
+  // The two contradict each other: asking for both is refused rather than one silently winning.
+  app.add_flag("--no-preview", o->no_preview, "Do not write a PNG preview")->excludes(preview);
   app.add_flag("--pbrt-colors", o->pbrt_colors, "For a .pbrt scene: pbrt-v4's RGB upsampling (its interpolated table) instead of Sweep's exact fit");
   app.add_option("--preview-exposure", o->preview_exposure, "Preview exposure in stops, or auto (the 99th percentile of the lit pixels maps to 1)")->type_name("EV|auto");
   return [o]() { return run(*o); };

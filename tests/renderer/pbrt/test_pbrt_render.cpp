@@ -35,7 +35,7 @@ std::array<double, 3> mean_rgb(const Image& img, int x0 = 0, int y0 = 0, int x1 
   return m;
 }
 
-// pbrt-v4's 1024-spp means (../shared/pbrt-renders/README.md, pbrt-v4 commit 5f7a606), and the
+// pbrt-v4's 1024-spp means (measured by issue #16 with pbrt-v4 commit 5f7a606; its renders are not part of the repository), and the
 // mean of the emitter's interior pixels in pbrt's static render (cornell_static_1024.exr, the
 // light's pixels eroded by 2 px, measured with numpy): pbrt's own round trip of RGB L [17 12 4].
 constexpr double kPbrtStatic[3] = {0.33663, 0.21964, 0.06344};
