@@ -133,6 +133,13 @@ Image as_image(py::handle obj) {
   return image_from_array(obj, std::nullopt);
 }
 
+// Header metadata: a dict whose keys are EXR attribute names (C strings: "a\0b" would be stored as "a").
+void require_metadata_dict(const json& j) {
+  if (!j.is_object()) throw py::value_error("metadata: expected a dict");
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (it.key().empty() || it.key().find('\0') != std::string::npos) throw py::value_error("metadata: a key is empty or holds a NUL");
+}
+
 // as_image for the post functions, which refuse a NaN or infinite value as the CLI does for its
 // input files (one NaN spreads through every FFT), and check their results the same way.
 Image finite_image(py::handle obj, const std::string& name) {
@@ -645,7 +652,7 @@ class SceneError(ValueError):
       .def_property("metadata", [](const PyImage& p) { return to_py(metadata_values(p.img.metadata)); },
                     [](PyImage& p, py::object md) {
                       json j = from_py(md, "metadata");
-                      if (!j.is_object()) throw py::value_error("metadata: expected a dict");
+                      require_metadata_dict(j);
                       p.img.metadata = j;
                     }, "The header attributes as a dict (a copy: assign a whole dict to change them)")
       .def("__getitem__", [](py::object self, py::object key) -> py::object {
@@ -727,7 +734,7 @@ class SceneError(ValueError):
           else img = image_from_array(array, channels);
           if (!metadata.is_none()) {
             json j = from_py(metadata, "metadata");
-            if (!j.is_object()) throw py::value_error("metadata: expected a dict");
+            require_metadata_dict(j);
             img.metadata = j;
           }
           py::gil_scoped_release release;

@@ -3,10 +3,12 @@
 #include <chrono>
 #include <ctime>
 #include <mutex>
+#include <optional>
 #include <system_error>
 #include <thread>
 
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -70,6 +72,11 @@ RenderResult render(const Scene& scene, const RenderOptions& opts) {
   } monitor_guard{finished, monitor};
 
   const Sampler sampler_prototype(res.spp, res.seed);  // its permutation table is shared by the copies
+  // More threads than cores is the caller's choice (--threads 64): TBB would otherwise cap the
+  // arena at the core count and print a three-line warning to stderr, even under --quiet.
+  std::optional<tbb::global_control> allow_threads;
+  if (res.threads > tbb::info::default_concurrency())
+    allow_threads.emplace(tbb::global_control::max_allowed_parallelism, size_t(res.threads));
   tbb::task_arena arena(res.threads);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, n_tiles, 1), [&](const tbb::blocked_range<int>& range) {
