@@ -63,8 +63,13 @@ int main(int argc, char** argv) {
     // A command's own subcommands (dataset plan, render, ...) take it too, after their name.
     std::vector<CLI::App*> takers{sub};
     for (CLI::App* nested : sub->get_subcommands({})) takers.push_back(nested);
+    // Each value is appended as it is parsed: options bound to one vector would each assign it,
+    // and `dataset --plugin A status DS --plugin B` would lose A.
     for (CLI::App* a : takers)
-      a->add_option("--plugin", plugins, "Load a plugin library (a path, or a name searched in SWEEP_PLUGIN_PATH); repeatable")
+      a->add_option("--plugin")
+          ->description("Load a plugin library (a path, or a name searched in SWEEP_PLUGIN_PATH); repeatable")
+          ->type_name("TEXT")
+          ->each([&plugins](const std::string& v) { plugins.push_back(v); })
           ->expected(1)
           ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   }

@@ -238,12 +238,12 @@ py::handle g_scene_error;  // sweep.SceneError (a reference held for the process
 // the text before the next ": " looks like one.
 [[noreturn]] void raise_scene_error(const std::string& raw, const std::string& file) {
   // A message may quote a file's raw bytes, which are not always UTF-8 (Python's str must be).
-  const std::string msg = printable_line(raw);
+  const std::string msg = printable_line(raw), shown_file = printable_line(file);
   std::string rest = msg;
   py::object f = py::none(), path = py::none();
-  if (!file.empty() && rest.rfind(file + ": ", 0) == 0) {
+  if (!file.empty() && rest.rfind(shown_file + ": ", 0) == 0) {
     f = py::str(file);
-    rest = rest.substr(file.size() + 2);
+    rest = rest.substr(shown_file.size() + 2);
   }
   static const std::regex json_path(R"(^[A-Za-z_][A-Za-z0-9_]*(\[[0-9]+\]|\.[A-Za-z0-9_]+)*$)");
   size_t colon = rest.find(": ");

@@ -1,6 +1,7 @@
 #include "renderer/error.h"
 
 #include <cstdio>
+#include <string_view>
 
 namespace sweep {
 
@@ -44,7 +45,12 @@ std::string printable_line(const std::string& s) {
     const unsigned char c = static_cast<unsigned char>(s[i]);
     if (c >= 0x80) {
       if (size_t n = utf8_length(i)) {
-        out.append(s, i, n);
+        // NEL, LINE and PARAGRAPH SEPARATOR are line breaks to some readers (Python's splitlines).
+        const std::string_view seq(s.data() + i, n);
+        if (seq == "\xC2\x85" || seq == "\xE2\x80\xA8" || seq == "\xE2\x80\xA9")
+          out += seq == "\xC2\x85" ? "\\u0085" : seq == "\xE2\x80\xA8" ? "\\u2028" : "\\u2029";
+        else
+          out.append(s, i, n);
         i += n;
       } else {
         hex(c);

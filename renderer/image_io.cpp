@@ -161,11 +161,18 @@ void remove_temporaries_on_signals() {
   struct sigaction sa {};
   sa.sa_handler = on_terminating_signal;
   sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
+  // SIGHUP: the terminal went away (a dropped ssh session). It and SIGINT keep an "ignore" they
+  // inherit: `nohup sweep dataset render ...` must survive the logout, and a shell starts
+  // background jobs with SIGINT ignored.
+  for (int sig : {SIGINT, SIGHUP}) {
+    struct sigaction old {};
+    if (sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    sigaction(sig, &sa, nullptr);
+  }
   sigaction(SIGTERM, &sa, nullptr);
-  sigaction(SIGHUP, &sa, nullptr);  // the terminal went away (a dropped ssh session)
   // Past a file-size limit (ulimit -f) the kernel would kill the process with SIGXFSZ, leaving the
-  // temporary; ignored, the write fails with EFBIG instead, which every writer reports and cleans up.
+  // temporary; ignored, the write fails with EFBIG instead, which every writer reports and cleans
+  // up. (Programs Sweep starts, the plot script and sbatch, inherit it: Python ignores it anyway.)
   signal(SIGXFSZ, SIG_IGN);
 }
 
@@ -356,7 +363,6 @@ std::string exr_header_problem(const std::string& path) {
 }
 
 Image read_exr(const std::string& path) {
-  if (std::string problem = exr_header_problem(path); !problem.empty()) throw InputError(path + ": " + problem);
   try {
     Imf::InputFile in(path.c_str());
     const Imf::Header& h = in.header();
@@ -503,6 +509,8 @@ std::string first_nonfinite_pixel(const Image& img) {
 
 Image read_image(const std::string& path) {
   if (std::string why = input_file_problem(path); !why.empty()) throw InputError(path + ": cannot read image: " + why);
+  // Whatever the name: OpenImageIO finds an EXR by its magic bytes and hands it to OpenEXR too.
+  if (std::string problem = exr_header_problem(path); !problem.empty()) throw InputError(path + ": " + problem);
   if (has_exr_extension(path)) return read_exr(path);
   Image img;
   std::string err;

@@ -46,7 +46,8 @@ std::string find_by_name(const std::string& name, const std::string& context) {
 // the loader then reads it: a segment that runs past the end of a truncated file is a SIGBUS in
 // the middle of dlopen (a library cut at 5000 bytes killed the process), not an error it returns.
 // So the headers are read here and every segment must lie within the file; anything that is not a
-// 64-bit ELF is left to dlopen, which refuses it cleanly.
+// 64-bit little-endian ELF is left to dlopen, which refuses it cleanly. (Only the plugin's own
+// file: a truncated library it depends on is loaded by dlopen unchecked.)
 std::string elf_layout_problem(const std::string& path) {
   int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return "";
@@ -59,7 +60,8 @@ std::string elf_layout_problem(const std::string& path) {
   const uint64_t size = uint64_t(st.st_size);
   Elf64_Ehdr eh{};
   if (::pread(fd, &eh, sizeof eh, 0) != ssize_t(sizeof eh)) return "";
-  if (std::memcmp(eh.e_ident, ELFMAG, SELFMAG) != 0 || eh.e_ident[EI_CLASS] != ELFCLASS64) return "";
+  if (std::memcmp(eh.e_ident, ELFMAG, SELFMAG) != 0 || eh.e_ident[EI_CLASS] != ELFCLASS64 || eh.e_ident[EI_DATA] != ELFDATA2LSB)
+    return "";  // not this machine's kind of ELF: dlopen says so
   const std::string cut = "truncated or damaged ELF file (";
   if (eh.e_phentsize != sizeof(Elf64_Phdr) || eh.e_phnum == 0) return cut + "no program headers)";
   if (eh.e_phoff > size || uint64_t(eh.e_phnum) * sizeof(Elf64_Phdr) > size - eh.e_phoff) return cut + "program headers past its end)";

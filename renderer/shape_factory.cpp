@@ -8,6 +8,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <string_view>
 
@@ -19,25 +20,27 @@ namespace sweep {
 namespace {
 
 // tinyobjloader reads a number it cannot parse ("nan", "inf", "1,5", "abc") as 0 without a word,
-// so a corrupt vertex would silently move to the origin. Every number of a `v`, `vn` or `vt` line
-// is checked here first: it must be a finite decimal number (an optional sign, digits, a point,
-// an exponent). Returns "" or the first problem, with its line number.
+// so a corrupt vertex would silently move to the origin. Every number of a `v` or `vt` line is
+// checked here first: it must be a decimal number (an optional sign, digits, a point, an
+// exponent) that is finite as a float. Normals are left alone: exporters write `vn nan nan nan`
+// for degenerate faces, and the zero normal tinyobjloader makes of it falls back to the face's own.
+// Lines end at \n, \r or \r\n, as tinyobjloader's do. Returns "" or the first problem, with its line.
 std::string obj_number_problem(const std::string& text) {
   size_t line_no = 0, pos = 0;
   while (pos < text.size()) {
-    size_t end = text.find('\n', pos);
+    size_t end = text.find_first_of("\r\n", pos);
     if (end == std::string::npos) end = text.size();
     ++line_no;
     std::string_view line(text.data() + pos, end - pos);
-    pos = end + 1;
+    pos = end + (text.compare(end, 2, "\r\n") == 0 ? 2 : 1);
     if (size_t hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
-    auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; };
+    auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\v' || c == '\f'; };
     size_t i = 0;
     while (i < line.size() && is_space(line[i])) ++i;
     size_t k = i;
     while (k < line.size() && !is_space(line[k])) ++k;
     std::string_view keyword = line.substr(i, k - i);
-    if (keyword != "v" && keyword != "vn" && keyword != "vt") continue;
+    if (keyword != "v" && keyword != "vt") continue;
     for (i = k;;) {
       while (i < line.size() && is_space(line[i])) ++i;
       if (i == line.size()) break;
@@ -47,12 +50,19 @@ std::string obj_number_problem(const std::string& text) {
       i = k;
       std::string_view digits = token;
       if (!digits.empty() && (digits[0] == '+' || digits[0] == '-')) digits.remove_prefix(1);
+      // from_chars also reads "nan" and "inf": a digit or a point must lead.
+      const bool numeric = !digits.empty() && (std::isdigit(static_cast<unsigned char>(digits[0])) || digits[0] == '.');
       double value = 0;
       auto [end_ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value, std::chars_format::general);
-      // from_chars also reads "nan" and "inf": a digit or a point must lead.
-      bool numeric = !digits.empty() && (std::isdigit(static_cast<unsigned char>(digits[0])) || digits[0] == '.');
-      if (!numeric || ec != std::errc() || end_ptr != digits.data() + digits.size() || !std::isfinite(value) ||
-          std::abs(value) > double(std::numeric_limits<float>::max()))
+      bool ok = numeric && end_ptr == digits.data() + digits.size();
+      if (ok && ec == std::errc::result_out_of_range) {
+        // 1e-400 underflows to 0 (fine); 1e400 overflows (not). strtod tells them apart.
+        value = std::strtod(std::string(digits).c_str(), nullptr);
+      } else if (ec != std::errc()) {
+        ok = false;
+      }
+      // As the float the mesh stores: 3.4028235e38 (FLT_MAX's shortest form) rounds to FLT_MAX.
+      if (!ok || !std::isfinite(float(value)))
         return "line " + std::to_string(line_no) + ": '" + std::string(token.substr(0, 40)) + "' is not a finite number";
     }
   }

@@ -121,7 +121,12 @@ Dataset open_dataset_dir(const std::string& ds) {
   if (!plan) throw InputError(plan_path + ": cannot read");
   std::string line;
   int64_t n = 0;
-  std::set<int64_t> ids;
+  // Ids run from 0 to items - 1 (dataset.json's count): one bit each (a set of 10^7 ids took 0.5 GB).
+  const json& items_value = d.info.contains("items") ? d.info["items"] : json();
+  if (!items_value.is_number_unsigned() || items_value.get<uint64_t>() < 1 || items_value.get<uint64_t>() > 10000000)
+    throw InputError(info_path + ": items: expected a whole number from 1 to 10^7");
+  const uint64_t planned_items = items_value.get<uint64_t>();
+  std::vector<bool> seen(planned_items, false);
   while (std::getline(plan, line)) {
     ++n;
     if (line.empty()) continue;
@@ -146,8 +151,9 @@ Dataset open_dataset_dir(const std::string& ds) {
       return v.get<uint64_t>();
     };
     PlannedItem it;
-    it.id = int64_t(whole("id", uint64_t(1) << 53));
-    if (!ids.insert(it.id).second) throw InputError(where + "id: item " + std::to_string(it.id) + " is planned twice");
+    it.id = int64_t(whole("id", planned_items - 1));
+    if (seen[size_t(it.id)]) throw InputError(where + "id: item " + std::to_string(it.id) + " is planned twice");
+    seen[size_t(it.id)] = true;
     it.seed = whole("seed", uint64_t(1) << 53);
     it.shard = int(whole("shard", uint64_t(d.shards - 1)));
     const json& ov = field("overrides");
@@ -174,9 +180,11 @@ Dataset open_dataset_dir(const std::string& ds) {
 std::string manifest_path(const Dataset& d, int shard) { return d.dir + "/manifest/shard-" + std::to_string(shard) + ".jsonl"; }
 
 // A manifest record as dataset render appends it: {"id": whole number, "files": {name: {"bytes":
-// whole number, "xxh64": 16 hex digits}}} with each name one of the item's four files.
+// whole number, "xxh64": 16 hex digits}}} naming exactly the item's four files (a record that
+// names fewer would let an item with missing files count as done).
 bool well_formed_record(const json& j) {
-  if (!j.is_object() || !j.contains("id") || !j["id"].is_number_unsigned() || !j.contains("files") || !j["files"].is_object())
+  if (!j.is_object() || !j.contains("id") || !j["id"].is_number_unsigned() || !j.contains("files") || !j["files"].is_object() ||
+      j["files"].size() != 4)
     return false;
   static const std::set<std::string> kNames = {"blurred.exr", "sharp.exr", "psf.exr", "labels.json"};
   for (auto& [name, f] : j["files"].items()) {
@@ -269,6 +277,7 @@ double render_item_files(const DatasetSpec& spec, const PlannedItem& item, const
   // A noise level the spec allows can still overflow (a sigma of 1e300 gives inf everywhere).
   if (std::string bad = first_nonfinite_pixel(blurred); !bad.empty())
     throw InputError(folder + "/blurred.exr: not finite after the noise (" + bad + "); noise.gaussian_sigma or poisson_photons out of reach");
+  blurred.metadata["sweep:dataset.item"] = double(item.id);
   write_exr(folder + "/blurred.exr", blurred);
 
   // The sharp ground truth: a pinhole, objects at t = 0; R, G, B at up to 64 spp (a pinhole's

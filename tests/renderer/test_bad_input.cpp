@@ -59,8 +59,10 @@ TEST_CASE("the good scene of the bad-input table renders", "[badinput][cli]") {
   CHECK(std::filesystem::exists(dir + "/out.png"));
   // An OBJ's mtllib is never opened (the scene gives materials): /dev/zero there cannot hang it.
   // The number check takes every form OBJ writers use: signs, exponents, a leading point, vertex
-  // colours, comments.
-  std::ofstream(dir + "/m.obj") << "mtllib /dev/zero\nv -1 -1 -3 # a corner\nv +1 -1e0 -3 0.5 0.5 0.5\nv 0 1 -.3E+1\nf 1 2 3\n";
+  // colours, comments, CRLF and CR line ends, FLT_MAX's shortest form, an underflow to 0; and
+  // the `vn nan nan nan` exporters write for a degenerate face (the face's own normal is used).
+  std::ofstream(dir + "/m.obj") << "mtllib /dev/zero\r\nv -1 -1 -3 # a corner\nv +1 -1e0 -3 0.5 0.5 0.5\rv 0 1 -.3E+1\n"
+                                   "vt 1e-400 3.4028235e38\nvn nan nan nan\nf 1/1/1 2/1/1 3/1/1\n";
   std::ofstream(dir + "/obj.json") << replace(kGood, "{\"type\": \"sphere\", \"center\": [0, 0, -2], \"radius\": 0.5}", "{\"type\": \"obj\", \"file\": \"m.obj\"}");
   r = run_sweep_bounded("render " + dir + "/obj.json -o " + dir + "/obj.exr --quiet");
   CHECK_FALSE(r.timed_out);
@@ -178,7 +180,8 @@ TEST_CASE("broken files a scene refers to: one-line error naming the scene and t
       // tinyobjloader reads what it cannot parse as 0: the vertex would move to the origin silently.
       {"OBJ vertex that is NaN", "m.obj", "v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", ball,
        "{\"type\": \"obj\", \"file\": \"m.obj\"}", "m.obj: line 1: 'nan' is not a finite number"},
-      {"OBJ normal that is not a number", "m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 x1\nf 1//1 2//1 3//1\n", ball,
+      // Old Mac line ends (CR only), which tinyobjloader reads as lines too.
+      {"OBJ vertex that is not a number, CR line ends", "m.obj", "# exported\rv 0 0 0\rv 1 0 0\rv 0 1 x1\rf 1 2 3\r", ball,
        "{\"type\": \"obj\", \"file\": \"m.obj\"}", "m.obj: line 4: 'x1' is not a finite number"},
       {"OBJ texture coordinate with a decimal comma", "m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0,5 0\nf 1/1 2/1 3/1\n", ball,
        "{\"type\": \"obj\", \"file\": \"m.obj\"}", "m.obj: line 4: '0,5' is not a finite number"},
@@ -229,13 +232,15 @@ TEST_CASE("an EXR whose header claims an attribute bigger than the file: one lin
   REQUIRE(at != std::string::npos);
   for (int k = 0; k < 4; ++k) bytes[at + key.size() + size_t(k)] = k == 3 ? '\x74' : '\xff';  // 0x74ffffff bytes
   std::ofstream(dir + "/lies.exr", std::ios::binary) << bytes;
+  std::ofstream(dir + "/lies.tif", std::ios::binary) << bytes;  // OpenImageIO would find the EXR by its magic
   for (const std::string& cmd : {"convolve " + dir + "/lies.exr --psf " + dir + "/psf.exr -o " + dir + "/out.exr",
-                                "convolve " + dir + "/psf.exr --psf " + dir + "/lies.exr -o " + dir + "/out.exr"}) {
+                                "convolve " + dir + "/psf.exr --psf " + dir + "/lies.exr -o " + dir + "/out.exr",
+                                "convolve " + dir + "/lies.tif --psf " + dir + "/psf.exr -o " + dir + "/out.exr"}) {
     r = run_sweep_bounded(cmd);
     INFO(cmd << " -> " << r.err);
     CHECK_FALSE(r.timed_out);
     CHECK(r.exit_code == 2);
-    CHECK(r.err.find("lies.exr: EXR header: attribute software claims 1962934271 bytes") != std::string::npos);
+    CHECK(r.err.find(": EXR header: attribute software claims 1962934271 bytes") != std::string::npos);
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
     CHECK_FALSE(std::filesystem::exists(dir + "/out.exr"));
   }
@@ -255,11 +260,14 @@ TEST_CASE("special files as the scene and signals mid-render: one line, exit 2 (
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
   }
   std::filesystem::remove(fifo);
-  // SIGINT and SIGTERM during a long render: the temporaries go, one line, 128 + signal.
-  for (int sig : {SIGINT, SIGTERM}) {
+  // SIGINT, SIGTERM and SIGHUP during a long render: the temporaries go, one line, 128 + signal.
+  // Then SIGHUP once more with it ignored at the start, as nohup starts a command: it must run on
+  // (SIGTERM ends it).
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, 0}) {
     pid_t pid = fork();
     REQUIRE(pid >= 0);
     if (pid == 0) {
+      if (sig == 0) signal(SIGHUP, SIG_IGN);
       int null = open("/dev/null", O_WRONLY);
       dup2(null, STDOUT_FILENO);
       execl(SWEEP_BINARY, SWEEP_BINARY, "render", "scenes/cornell.json", "-o", (dir + "/out.exr").c_str(), "--spp",
@@ -267,11 +275,18 @@ TEST_CASE("special files as the scene and signals mid-render: one line, exit 2 (
       _exit(127);
     }
     sleep(1);
-    kill(pid, sig);
     int status = 0;
+    if (sig == 0) {
+      kill(pid, SIGHUP);
+      sleep(1);
+      CHECK(waitpid(pid, &status, WNOHANG) == 0);  // still rendering
+      kill(pid, SIGTERM);
+    } else {
+      kill(pid, sig);
+    }
     waitpid(pid, &status, 0);
     REQUIRE(WIFEXITED(status));
-    CHECK(WEXITSTATUS(status) == 128 + sig);
+    CHECK(WEXITSTATUS(status) == 128 + (sig == 0 ? SIGTERM : sig));
     auto entries = std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator());
     CHECK(entries == 0);
   }

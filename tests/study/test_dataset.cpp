@@ -315,6 +315,10 @@ TEST_CASE("dataset: labels, PSFs and exact ids of an item", "[dataset][slow_sani
     for (float v : psf.plane(c)) sum += v;
     CHECK(sum == Approx(1).margin(0.01));  // unit sum; what the 257² grid does not hold is lost
   }
+  // The blurred image names its item in its header (docs/dataset.md's layout).
+  Image blurred = read_image(item + "/blurred.exr");
+  REQUIRE(blurred.metadata.count("sweep:dataset.item") == 1);
+  CHECK(blurred.metadata["sweep:dataset.item"].get<double>() == 0);
   Image sharp = read_image(item + "/sharp.exr");
   const int id = sharp.channel_index("objectId");
   REQUIRE(id >= 0);
@@ -444,11 +448,13 @@ TEST_CASE("dataset: an edited plan or manifest is a one-line error or a reported
   // that are not a number) is not trusted: nothing outside the item is hashed, and verify says so.
   fs::create_directories(ds + "/manifest");
   std::ofstream(ds + "/manifest/shard-0.jsonl")
-      << R"({"id": 0, "files": {"../../../../etc/hostname": {"bytes": 1, "xxh64": "0000000000000000"}}})" << "\n";
+      << R"({"id": 0, "files": {"../../../../etc/hostname": {"bytes": 1, "xxh64": "0000000000000000"}}})" << "\n"
+      << R"({"id": 1, "files": {}})" << "\n";  // naming no file: it would have counted as done
   auto r = test::run_sweep("dataset verify " + ds);
   INFO(r.out << r.err);
   CHECK(r.exit_code == 1);
   CHECK(r.err.find("manifest/shard-0.jsonl: line 1: not a manifest record") != std::string::npos);
+  CHECK(r.err.find("manifest/shard-0.jsonl: line 2: not a manifest record") != std::string::npos);
   CHECK((r.out + r.err).find("hostname") == std::string::npos);
   r = test::run_sweep("dataset status " + ds);
   CHECK(r.exit_code == 0);
