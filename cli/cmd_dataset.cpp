@@ -102,7 +102,7 @@ CommandRegistration reg("dataset", "Plan, render, check and verify EXR blur data
   sl->add_option("--partition", o->partition, "Slurm partition");
   sl->add_option("--cpus-per-task", o->cpus, "CPUs per array task")->check(in_range(1, 4096));
   sl->add_flag("--submit", o->submit, "Run sbatch and print the job id");
-  return [o, plan, render, st, ve, sl]() {
+  return [o, plan, render, st, ve]() {  // the slurm subcommand is whichever none of these is
     if (plan->parsed()) {
       study::PlanOptions po;
       po.shards = o->shards;
