@@ -203,7 +203,8 @@ struct Manifest {
 
 // One shard's manifest. A line that is not JSON (a torn append, from a crash mid-write) is ignored;
 // a JSON line that is not a well-formed record is not trusted either (it names no files to stat or
-// hash), and verify reports it. Either way its item counts as not done and is rendered again.
+// hash), and verify reports it. Either way its item counts as not done: render adopts its folder
+// if it is complete, or renders it again.
 Manifest read_manifest(const std::string& path) {
   Manifest out;
   if (!input_file_problem(path).empty()) return out;  // none yet (or not a file: nothing is done)
