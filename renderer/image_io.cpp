@@ -379,9 +379,11 @@ Image read_exr(const std::string& path) {
     Image img(w, ht, display_order(names));
     const size_t nc = img.channels.size(), xs = nc * sizeof(float), ys = size_t(w) * xs;
     Imf::FrameBuffer fb;
-    char* base = (char*)img.data.data() - dw.min.x * xs - dw.min.y * ys;
+    // Slice::Make places the data window's origin at our first pixel. Computing that base pointer
+    // here (data - min.x * xs - ...) mixed an int with size_t: a negative min.x wrapped the offset
+    // (UBSan: pointer overflow, fuzz_image), and the pointer lies outside the array anyway.
     for (size_t c = 0; c < nc; ++c)
-      fb.insert(img.channels[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys));
+      fb.insert(img.channels[c], Imf::Slice::Make(Imf::FLOAT, img.data.data() + c, dw, xs, ys));
     in.setFrameBuffer(fb);
     in.readPixels(dw.min.y, dw.max.y);
     for (auto it = h.begin(); it != h.end(); ++it) {

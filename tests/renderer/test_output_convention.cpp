@@ -7,7 +7,9 @@
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfDoubleAttribute.h>
 #include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfIntAttribute.h>
 #include <OpenEXR/ImfStringAttribute.h>
 
@@ -218,4 +220,33 @@ TEST_CASE("outputs: a device, FIFO or planted symlink is never written through, 
   r = run_sweep("info scenes/cornell_diffuse.json --plugin " + lib);
   CHECK(r.exit_code == 2);
   CHECK(r.err.find("truncated or damaged ELF file") != std::string::npos);
+}
+
+TEST_CASE("an EXR whose data window starts at a negative or large origin reads into place", "[output]") {
+  // read_exr once computed the frame buffer's base pointer with int × size_t arithmetic: a negative
+  // origin wrapped the offset (UBSan, fuzz_image). Written here with OpenEXR itself, then read.
+  std::string dir = temp_dir("datawindow");
+  for (const Imath::V2i& origin : {Imath::V2i(-3, -2), Imath::V2i(1000, 70000)}) {
+    const int w = 4, h = 3;
+    Imath::Box2i dw(origin, origin + Imath::V2i(w - 1, h - 1));
+    Imf::Header header(Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(7, 7)), dw);
+    header.channels().insert("Y", Imf::Channel(Imf::FLOAT));
+    std::vector<float> px(size_t(w) * h);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) px[size_t(y) * w + x] = float(10 * x + y);
+    const std::string path = dir + "/dw.exr";
+    {
+      Imf::OutputFile out(path.c_str(), header);
+      Imf::FrameBuffer fb;
+      fb.insert("Y", Imf::Slice::Make(Imf::FLOAT, px.data(), dw, sizeof(float), sizeof(float) * w));
+      out.setFrameBuffer(fb);
+      out.writePixels(h);
+    }
+    Image img = read_image(path);
+    INFO("origin " << origin.x << ", " << origin.y);
+    REQUIRE(img.width == w);
+    REQUIRE(img.height == h);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) CHECK(img.at(x, y, 0) == float(10 * x + y));
+  }
 }
