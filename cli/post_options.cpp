@@ -37,11 +37,6 @@ Image read_input_image(const std::string& path) {
   return img;
 }
 
-void require_finite_result(const Image& img, const std::string& path) {
-  if (std::string bad = first_nonfinite_pixel(img); !bad.empty())
-    throw InputError(path + ": the result is not finite (" + bad + "): the inputs' values overflow float arithmetic; nothing written");
-}
-
 double require_finite_nonnegative(double v, const std::string& flag) {
   if (!std::isfinite(v) || v < 0) throw InputError(flag + ": expected a finite number >= 0, got " + number_text(v));
   return v;

@@ -14,11 +14,6 @@ Image read_input_image(const std::string& path);
 double require_finite_nonnegative(double v, const std::string& flag);
 double require_finite_positive(double v, const std::string& flag);
 
-// A result must be as finite as the inputs were: values that are each finite (3e38, a noise sigma
-// of 1e300) can overflow float arithmetic together, and a NaN or infinite image would be refused
-// as an input by the next command. Throws an InputError naming `path` and the first bad pixel.
-void require_finite_result(const Image& img, const std::string& path);
-
 // (Output folders: sweep::require_output_directory in renderer/image_io.h.)
 
 }  // namespace sweep::post

@@ -141,15 +141,12 @@ void require_metadata_dict(const json& j) {
 }
 
 // as_image for the post functions, which refuse a NaN or infinite value as the CLI does for its
-// input files (one NaN spreads through every FFT), and check their results the same way.
+// input files (one NaN spreads through every FFT); their results go through the core's
+// require_finite_result (an InputError, raised as ValueError).
 Image finite_image(py::handle obj, const std::string& name) {
   Image img = as_image(obj);
   if (std::string bad = first_nonfinite_pixel(img); !bad.empty()) throw py::value_error(name + ": " + bad);
   return img;
-}
-void require_finite_result(const Image& img) {
-  if (std::string bad = first_nonfinite_pixel(img); !bad.empty())
-    throw py::value_error("the result is not finite (" + bad + "): the inputs' values overflow float arithmetic");
 }
 
 // A result shaped like the input: an Image object for an Image, an array (same dimensions) for an array.
@@ -423,7 +420,7 @@ py::object deconvolve_py(py::object image, py::object psf, const std::string& me
     FftThreads fft_threads(nthreads);
     out = post::deconvolve_image(in, p, d);
   }
-  require_finite_result(out);
+  require_finite_result(out, "result");
   return like_input(image, std::move(out));
 }
 
@@ -441,7 +438,7 @@ py::object convolve_py(py::object image, py::object psf, const std::string& boun
       img.set_plane(c, post::convolve_plane(post::Plane(img.width, img.height, img.plane(c)), p, b).px);
   }
   img.metadata["sweep:convolve.boundary"] = post::boundary_name(b);
-  require_finite_result(img);
+  require_finite_result(img, "result");
   return like_input(image, std::move(img));
 }
 
@@ -456,7 +453,7 @@ py::object noise_py(py::object image, double gaussian, std::optional<double> poi
     py::gil_scoped_release release;
     post::add_noise(img, p);
   }
-  require_finite_result(img);
+  require_finite_result(img, "result");
   return like_input(image, std::move(img));
 }
 

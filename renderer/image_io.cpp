@@ -497,6 +497,11 @@ double max_image_gib() {
   return 2.0;
 }
 
+void require_finite_result(const Image& img, const std::string& what) {
+  if (std::string bad = first_nonfinite_pixel(img); !bad.empty())
+    throw InputError(what + ": the result is not finite (" + bad + "): the inputs' values overflow float arithmetic; nothing written");
+}
+
 std::string first_nonfinite_pixel(const Image& img) {
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x)

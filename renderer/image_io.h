@@ -54,6 +54,11 @@ bool is_png_path(const std::string& path);
 bool stores_linear_values(const std::string& path);
 // "" if every value is finite, else a message naming the first non-finite pixel and channel.
 std::string first_nonfinite_pixel(const Image& img);
+// A computed result must be as finite as its inputs were: values that are each finite (3e38, a
+// noise sigma of 1e300) can overflow float arithmetic together, and a NaN or infinite image would
+// be refused as an input by the next command. Throws an InputError naming `what` (the output it
+// was for) and the first bad pixel. Shared by the post commands, the Python module and datasets.
+void require_finite_result(const Image& img, const std::string& what);
 class Params;
 // The image a scene names at `key` (resolved against the scene's folder): every failure, a
 // missing, corrupt or empty file, is an InputError naming the scene file and the JSON path.

@@ -87,9 +87,8 @@ uint64_t Params::get_seed(const std::string& key, uint64_t fallback) {
   if (!has(key)) return fallback;
   const json& v = need(key);
   constexpr uint64_t kMax = uint64_t(1) << 53;
-  if (v.is_number_unsigned() && v.get<uint64_t>() <= kMax) return v.get<uint64_t>();
-  if (v.is_number_integer() && !v.is_number_unsigned() && v.get<long long>() >= 0 && uint64_t(v.get<long long>()) <= kMax)
-    return uint64_t(v.get<long long>());
+  // Parsed, a whole number is unsigned; built in memory (a Python dict) it may be signed.
+  if (v.is_number_integer() && v.get<long double>() >= 0 && v.get<long double>() <= (long double)kMax) return v.get<uint64_t>();
   // A whole number written as 12.0 (a fraction so close to a whole number that it parses as one,
   // 4503599627370496.5, is taken as that number: the JSON parser has already rounded it).
   if (v.is_number_float() && v.get<double>() >= 0 && v.get<double>() < double(kMax) && v.get<double>() == std::floor(v.get<double>()))

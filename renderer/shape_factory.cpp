@@ -34,20 +34,18 @@ std::string obj_number_problem(const std::string& text) {
     std::string_view line(text.data() + pos, end - pos);
     pos = end + (text.compare(end, 2, "\r\n") == 0 ? 2 : 1);
     if (size_t hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
-    auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\v' || c == '\f'; };
+    // The next whitespace-separated word of the line ("" at its end).
     size_t i = 0;
-    while (i < line.size() && is_space(line[i])) ++i;
-    size_t k = i;
-    while (k < line.size() && !is_space(line[k])) ++k;
-    std::string_view keyword = line.substr(i, k - i);
-    if (keyword != "v" && keyword != "vt") continue;
-    for (i = k;;) {
+    auto next_word = [&] {
+      auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\v' || c == '\f'; };
       while (i < line.size() && is_space(line[i])) ++i;
-      if (i == line.size()) break;
-      k = i;
-      while (k < line.size() && !is_space(line[k])) ++k;
-      std::string_view token = line.substr(i, k - i);
-      i = k;
+      const size_t start = i;
+      while (i < line.size() && !is_space(line[i])) ++i;
+      return line.substr(start, i - start);
+    };
+    const std::string_view keyword = next_word();
+    if (keyword != "v" && keyword != "vt") continue;
+    for (std::string_view token; !(token = next_word()).empty();) {
       std::string_view digits = token;
       if (!digits.empty() && (digits[0] == '+' || digits[0] == '-')) digits.remove_prefix(1);
       // from_chars also reads "nan" and "inf": a digit or a point must lead.

@@ -276,8 +276,7 @@ double render_item_files(const DatasetSpec& spec, const PlannedItem& item, const
   np.seed = item.noise["seed"].get<uint64_t>();
   post::add_noise(blurred, np);
   // A noise level the spec allows can still overflow (a sigma of 1e300 gives inf everywhere).
-  if (std::string bad = first_nonfinite_pixel(blurred); !bad.empty())
-    throw InputError(folder + "/blurred.exr: not finite after the noise (" + bad + "); noise.gaussian_sigma or poisson_photons out of reach");
+  require_finite_result(blurred, folder + "/blurred.exr");
   blurred.metadata["sweep:dataset.item"] = double(item.id);
   write_exr(folder + "/blurred.exr", blurred);
 
