@@ -12,7 +12,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include "renderer/install_paths.h"
@@ -57,27 +56,17 @@ MtfSetup parse(const Opts& o) {
   return s;
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  AtomicOutput out(path);
-  {
-    std::ofstream f(out.temp_path());
-    f << text;
-    if (!f) throw InputError(path + ": cannot write");
-  }
-  out.commit();
-}
-
 // Runs scripts/plot_mtf.py (renderer/process.h: no shell) into a temporary PNG that is renamed only when the script succeeds.
 void plot(const std::string& json_text, const std::string& png, bool is_table1) {
   std::string script = data_file("scripts/plot_mtf.py");
   auto tmp = std::filesystem::temp_directory_path() / ("sweep_mtf_" + std::to_string(::getpid()) + ".json");
-  write_text(tmp.string(), json_text);
+  write_text_file(tmp.string(), json_text);
   AtomicOutput out(png);
   std::vector<std::string> args = {"/usr/bin/python3", script};
   if (is_table1) args.push_back("--table1");
   args.push_back(tmp.string());
-  args.push_back(out.temp_path());
-  bool ok = run_process(args);
+  args.push_back("/dev/fd/3");  // the temporary itself, not its name (--plot is always a .png)
+  bool ok = run_process(args, "", out.fd());
   std::filesystem::remove(tmp);
   if (!ok) throw std::runtime_error("plotting failed: /usr/bin/python3 " + script);
   out.commit();
@@ -133,8 +122,8 @@ CommandRegistration reg("mtf", "Focus-sweep squared MTFs and the paper's figures
     }
     if (!o->plot.empty()) plot(text, o->plot, o->table1);  // first: the step that can fail
     if (o->json_out) std::cout << text << std::endl;
-    if (!o->out.empty()) write_text(o->out, text + "\n");
-    if (!o->csv.empty()) write_text(o->csv, csv);
+    if (!o->out.empty()) write_text_file(o->out, text + "\n");
+    if (!o->csv.empty()) write_text_file(o->csv, csv);
     return kExitOk;
   };
 });

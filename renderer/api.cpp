@@ -71,14 +71,14 @@ void write_render(const std::string& exr_path, const Image& image, const WriteOp
   // preview's rename fails after the EXR's, the previous EXR (kept under a second name until
   // then) is put back, so the pair on disk is the old one or the new one.
   AtomicOutput exr(exr_path);
-  write_exr_contents(exr.temp_path(), image, opts.pixel_type, exr_path);
+  write_exr_contents(exr, image, opts.pixel_type, exr_path);
   if (!opts.preview) {
     exr.commit();
     return;
   }
   AtomicOutput png(*opts.preview);
   auto bytes = encode_png_preview(*opts.preview, image, opts.auto_exposure ? auto_preview_exposure(image) : opts.preview_exposure);
-  write_file_contents(png.temp_path(), bytes.data(), bytes.size(), *opts.preview);
+  write_file_contents(png, bytes.data(), bytes.size(), *opts.preview);
   namespace fs = std::filesystem;
   std::error_code ec;
   // A second name (hard link) for the old EXR, never committed: the old file stays in place, so a

@@ -37,6 +37,7 @@
 #include <OpenEXR/ImfStringAttribute.h>
 
 #include "renderer/error.h"
+#include "renderer/fd_ostream.h"
 #include "renderer/input_file.h"
 #include "renderer/install_paths.h"
 #include "renderer/params.h"
@@ -215,17 +216,15 @@ AtomicOutput::AtomicOutput(std::string final_path) : final_(std::move(final_path
     name += ".tmp" + std::to_string(getpid()) + "_" + std::to_string(counter++) + "_" + tag;
     name += f.extension().string();
     temp_ = (dir / name).string();
-    int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
-    if (fd >= 0) {
-      ::close(fd);
-      break;
-    }
+    fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    if (fd_ >= 0) break;
     if (errno != EEXIST || attempt == 16) throw InputError(final_ + ": cannot write output: " + std::strerror(errno));
   }
   slot_ = claim_temp_slot(temp_);
 }
 
 AtomicOutput::~AtomicOutput() {
+  if (fd_ >= 0) ::close(fd_);
   if (!committed_) {
     std::error_code ec;
     fs::remove(temp_, ec);
@@ -236,11 +235,16 @@ AtomicOutput::~AtomicOutput() {
 void AtomicOutput::commit() {
   // Data the kernel has accepted may still fail to reach the disk (delayed allocation on a full
   // disk, an I/O error): fsync reports it while the old file is still in place.
-  int fd = ::open(temp_.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw InputError(final_ + ": cannot write output: " + std::strerror(errno));
-  int rc = ::fsync(fd), e = errno;
-  ::close(fd);
+  int rc = ::fsync(fd_), e = errno;
   if (rc != 0 && e != EINVAL && e != EROFS) throw InputError(final_ + ": cannot write output: " + std::strerror(e));
+  // In a folder others can write to, the temporary's name may have been replaced since it was
+  // created (by a symlink, or another file): rename only the file this process wrote.
+  struct stat ours{}, named{};
+  if (::fstat(fd_, &ours) != 0 || ::lstat(temp_.c_str(), &named) != 0 || !S_ISREG(named.st_mode) ||
+      named.st_dev != ours.st_dev || named.st_ino != ours.st_ino)
+    throw InputError(final_ + ": cannot write output: its temporary " + temp_ + " was replaced by another file");
+  ::close(fd_);
+  fd_ = -1;
   std::error_code ec;
   // Renaming over a device, a FIFO or a socket would replace it (as root, /dev/full became a
   // 369-byte file): only a regular file (or nothing) is replaced. A folder fails in rename itself.
@@ -553,11 +557,11 @@ Image read_scene_image(Params& p, const std::string& key) {
 
 void write_exr(const std::string& path, const Image& img, PixelType type) {
   AtomicOutput out(path);
-  write_exr_contents(out.temp_path(), img, type, path);
+  write_exr_contents(out, img, type, path);
   out.commit();
 }
 
-void write_exr_contents(const std::string& temp, const Image& img, PixelType type, const std::string& path) {
+void write_exr_contents(AtomicOutput& out, const Image& img, PixelType type, const std::string& path) {
   try {
     Imf::Header header(img.width, img.height);
     header.compression() = Imf::ZIP_COMPRESSION;
@@ -599,16 +603,17 @@ void write_exr_contents(const std::string& temp, const Image& img, PixelType typ
     if (add_alpha)
       fb.insert("A", half ? Imf::Slice(Imf::HALF, (char*)ones_half.data(), sizeof(Imath::half), 0)
                           : Imf::Slice(Imf::FLOAT, (char*)ones.data(), sizeof(float), 0));
-    Imf::OutputFile file(temp.c_str(), header);
-    file.setFrameBuffer(fb);
-    file.writePixels(img.height);
+    FdOStream stream(out.fd(), path);  // OpenEXR's messages name the user's file
+    {
+      Imf::OutputFile file(stream, header);
+      file.setFrameBuffer(fb);
+      file.writePixels(img.height);
+    }  // the destructor writes the line-offset table
+    stream.finish();
   } catch (const std::bad_alloc&) {
     throw;
   } catch (const std::exception& e) {
-    // OpenEXR's message names the file it opened, the temporary: name the user's file instead.
-    std::string why = e.what();
-    for (size_t k; (k = why.find(temp)) != std::string::npos;) why.replace(k, temp.size(), path);
-    throw InputError(path + ": cannot write EXR: " + why);
+    throw InputError(path + ": cannot write EXR: " + e.what());
   }
 }
 
@@ -700,28 +705,22 @@ bool draw_text(std::vector<unsigned char>& px, int width, int height, int x, int
   return fn && fn(px.data(), width, height, x, y, text.c_str(), size, colour);
 }
 
-void write_file_contents(const std::string& file, const void* data, size_t size, const std::string& path) {
-  int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  if (fd < 0) throw InputError(path + ": cannot write: " + std::strerror(errno));
+void write_file_contents(AtomicOutput& out, const void* data, size_t size, const std::string& path) {
+  const int fd = out.fd();
   const char* p = static_cast<const char*>(data);
   size_t left = size;
   while (left > 0) {
     ssize_t n = ::write(fd, p, left);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      int e = n < 0 ? errno : ENOSPC;
-      ::close(fd);
-      throw InputError(path + ": cannot write: " + std::strerror(e));
-    }
+    if (n <= 0) throw InputError(path + ": cannot write: " + std::strerror(n < 0 ? errno : ENOSPC));
     p += n;
     left -= size_t(n);
   }
-  if (::close(fd) != 0) throw InputError(path + ": cannot write: " + std::strerror(errno));
 }
 
 void write_bytes_file(const std::string& path, const void* data, size_t size) {
   AtomicOutput out(path);
-  write_file_contents(out.temp_path(), data, size, path);
+  write_file_contents(out, data, size, path);
   out.commit();  // fsyncs before the rename
 }
 

@@ -65,8 +65,10 @@ class Params;
 Image read_scene_image(Params& p, const std::string& key);
 // EXR with the image's channels and metadata, ZIP compression.
 void write_exr(const std::string& path, const Image& img, PixelType type = PixelType::Float);
-// The same into `temp` (an AtomicOutput's temporary, not renamed here); errors name `path`.
-void write_exr_contents(const std::string& temp, const Image& img, PixelType type, const std::string& path);
+class AtomicOutput;
+// The same into an AtomicOutput's temporary, through its descriptor (not renamed here); errors
+// name `path`.
+void write_exr_contents(AtomicOutput& out, const Image& img, PixelType type, const std::string& path);
 // 8-bit sRGB PNG preview of an RGB image: multiplied by 2^exposure, then the sRGB transfer curve,
 // clamped to [0,1] (no other tone curve, so a preview pixel equals the display-referred EXR value).
 void write_png_preview(const std::string& path, const Image& rgb, float exposure = 0.f);
@@ -129,17 +131,23 @@ class AtomicOutput {
   AtomicOutput(const AtomicOutput&) = delete;
   AtomicOutput& operator=(const AtomicOutput&) = delete;
   const std::string& temp_path() const { return temp_; }
+  // The temporary, open for writing since its exclusive creation: writers use it rather than
+  // reopening temp_path() by name, which a swapped name could redirect.
+  int fd() const { return fd_; }
+  // fsyncs the temporary, checks that its name still leads to the file created (not a planted
+  // replacement), and renames it to the final path.
   void commit();
 
  private:
   std::string final_, temp_;
+  int fd_ = -1;
   bool committed_ = false;
   int slot_ = -1;  // its place in the signal handler's list of temporaries
 };
 
-// Writes `size` bytes to `file` (created or truncated), every write checked; errors name `path`.
-// Not atomic by itself: for an AtomicOutput's temporary.
-void write_file_contents(const std::string& file, const void* data, size_t size, const std::string& path);
+// Writes `size` bytes to an AtomicOutput's temporary through its descriptor, every write checked;
+// errors name `path`. Not renamed here.
+void write_file_contents(AtomicOutput& out, const void* data, size_t size, const std::string& path);
 // A file written through an AtomicOutput with every write checked and fsync'd before the rename:
 // complete or not there (a full disk is an InputError, the old file intact).
 void write_bytes_file(const std::string& path, const void* data, size_t size);

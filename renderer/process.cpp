@@ -7,7 +7,7 @@
 
 namespace sweep {
 
-bool run_process(const std::vector<std::string>& args, const std::string& stdout_path) {
+bool run_process(const std::vector<std::string>& args, const std::string& stdout_path, int fd3) {
   std::vector<std::string> copy = args;  // posix_spawn takes char*, not const char*
   std::vector<char*> argv;
   for (auto& a : copy) argv.push_back(a.data());
@@ -16,6 +16,7 @@ bool run_process(const std::vector<std::string>& args, const std::string& stdout
   posix_spawn_file_actions_init(&actions);
   if (!stdout_path.empty())
     posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd3 >= 0) posix_spawn_file_actions_adddup2(&actions, fd3, 3);  // dup2 clears close-on-exec
   pid_t pid;
   int status = 0;
   bool ok = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) == 0 && waitpid(pid, &status, 0) == pid &&

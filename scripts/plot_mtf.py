@@ -3,6 +3,9 @@
 
     plot_mtf.py [--table1] IN.json OUT.png
 
+The format is OUT's extension, PNG without one: `sweep mtf --plot` hands over its temporary as
+/dev/fd/3.
+
 Normal mode: squared MTF along the speed axis (m·f/|f|) for each depth s, divided by the Table 1
 bound 2A³T/(3SM|f|²), with the T → ∞ closed form where the paper has one; and against |f|. --table1: measured
 (finite T, per sub-range rho) against the theoretical percentages.
@@ -25,6 +28,14 @@ def style():
     matplotlib.rcParams.update({"font.size": 10, "axes.titlesize": 11, "axes.labelsize": 10,
                                 "figure.titlesize": 12, "legend.fontsize": 9, "xtick.labelsize": 9,
                                 "ytick.labelsize": 9, "legend.framealpha": 0.9})
+
+
+def save(fig, out):
+    """Writes the figure through one open() of `out` (PIL would append ".png" to /dev/fd/3)."""
+    name = out.rsplit("/", 1)[-1]
+    ext = name.rpartition(".")[2] if "." in name else "png"
+    with open(out, "wb") as f:
+        fig.savefig(f, format=ext, dpi=DPI)
 
 
 def plot_curves(j, out):
@@ -56,7 +67,7 @@ def plot_curves(j, out):
     name = b.get("type", "?") if isinstance(b, dict) else str(b)
     fig.suptitle("Squared MTF of the focus-sweep PSF, %s bokeh: A = %g px, w = %g /s, T = %g s, S = %g, M = %.4g px/s"
                  % (name, j["A"], j["w"], j["T"], j["S"], j["M"]))
-    fig.savefig(out, dpi=DPI)
+    save(fig, out)
 
 
 def plot_table1(t, out):
@@ -85,7 +96,7 @@ def plot_table1(t, out):
     ms = ", ".join("M = %.4g px/s (%s)" % (v["M"], n) for n, v in t.items())
     fig.suptitle("Table 1: figures of merit of the focus-sweep PSF\nA = %g px, w = %g /s, T = %g s, S = %g, |f| = %g cycles/px, %s"
                  % (any_v["A"], any_v["w"], any_v["T"], any_v["S"], any_v["f"], ms))
-    fig.savefig(out, dpi=DPI)
+    save(fig, out)
 
 
 def main():

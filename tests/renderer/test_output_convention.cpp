@@ -250,3 +250,47 @@ TEST_CASE("an EXR whose data window starts at a negative or large origin reads i
       for (int x = 0; x < w; ++x) CHECK(img.at(x, y, 0) == float(10 * x + y));
   }
 }
+
+TEST_CASE("an output's temporary renamed away or replaced by a symlink after its creation: nothing written through it, nothing renamed", "[output]") {
+  // In a folder other users can write to (without the sticky bit), the temporary's name can be
+  // swapped for a symlink between its exclusive creation and the write. The writers used to reopen
+  // the temporary by name and so wrote into the symlink's target; they now write through the
+  // descriptor the creation returned, and commit() renames only the file it created.
+  std::string dir = temp_dir("swapped_temporary");
+  const std::string victim = dir + "/victim.txt";
+  auto read_all = [](const std::string& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  Image img(8, 5, {"R", "G", "B"});
+  for (size_t i = 0; i < img.data.size(); ++i) img.data[i] = float(i) * 0.25f;
+  for (const char* kind : {"exr", "bytes"}) {
+    INFO(kind);
+    std::ofstream(victim) << "keep";
+    const std::string final_path = dir + "/out." + std::string(kind);
+    {
+      AtomicOutput out(final_path);
+      REQUIRE(::unlink(out.temp_path().c_str()) == 0);
+      REQUIRE(::symlink(victim.c_str(), out.temp_path().c_str()) == 0);
+      if (std::string(kind) == "exr") write_exr_contents(out, img, PixelType::Float, final_path);
+      else write_file_contents(out, "overwritten", 11, final_path);
+      CHECK(read_all(victim) == "keep");
+      CHECK_THROWS_WITH(out.commit(), Catch::Contains("was replaced by another file"));
+    }
+    CHECK(!std::filesystem::exists(final_path));
+    CHECK(read_all(victim) == "keep");
+  }
+  // Unswapped, the same calls write files that read back exactly (the EXR's line-offset table is
+  // written through a seek back from OutputFile's destructor).
+  const std::string good = dir + "/good.exr";
+  {
+    AtomicOutput out(good);
+    write_exr_contents(out, img, PixelType::Float, good);
+    out.commit();
+  }
+  Image back = read_image(good);
+  REQUIRE(back.width == 8);
+  REQUIRE(back.height == 5);
+  CHECK(back.data == img.data);
+  std::filesystem::remove_all(dir);
+}
