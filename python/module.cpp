@@ -356,6 +356,15 @@ py::object render_py(py::object scene_obj, std::optional<long long> spp, std::op
   return py::cast(std::move(p));
 }
 
+// The CLI's warning for a half EXR whose brightest values were stored as ±65504, as a
+// RuntimeWarning (the file says how many in sweep:halfClampedValues).
+void warn_half_overflow(const std::string& path, const Image& img) {
+  if (size_t n = half_overflow_count(img)) {
+    std::string msg = path + ": " + std::to_string(n) + " values beyond half-float's range are stored as +-65504 (half=False keeps them)";
+    if (PyErr_WarnEx(PyExc_RuntimeWarning, msg.c_str(), 1) != 0) throw py::error_already_set();
+  }
+}
+
 void write_py(PyImage& p, const std::string& path, py::object preview, py::object exposure, std::optional<bool> half) {
   // The CLI's rule for output names (any case of .exr; an existing device or FIFO is refused).
   require_output_file(path, "path", {".exr"});
@@ -375,8 +384,11 @@ void write_py(PyImage& p, const std::string& path, py::object preview, py::objec
   } else if (preview.cast<bool>() && p.has_beauty && rgb) {
     wo.preview = std::filesystem::path(path).replace_extension(".png").string();
   }
-  py::gil_scoped_release release;
-  write_render(path, p.img, wo);
+  {
+    py::gil_scoped_release release;
+    write_render(path, p.img, wo);
+  }
+  if (wo.pixel_type == PixelType::Half) warn_half_overflow(path, p.img);
 }
 
 // The FFT thread count is process-wide (post/fft.h): a call sets it and computes under this lock, so
@@ -734,8 +746,11 @@ class SceneError(ValueError):
             require_metadata_dict(j);
             img.metadata = j;
           }
-          py::gil_scoped_release release;
-          write_exr(path, img, half ? PixelType::Half : PixelType::Float);
+          {
+            py::gil_scoped_release release;
+            write_exr(path, img, half ? PixelType::Half : PixelType::Float);
+          }
+          if (half) warn_half_overflow(path, img);
         }, py::arg("path"), py::arg("array"), py::arg("channels") = py::none(), py::arg("metadata") = py::none(),
         py::arg("half") = false,
         "An EXR (atomic) of an H x W [x C] array (channels default Y / R,G,B / R,G,B,A) or an Image");

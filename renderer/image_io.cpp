@@ -561,6 +561,12 @@ void write_exr(const std::string& path, const Image& img, PixelType type) {
   out.commit();
 }
 
+size_t half_overflow_count(const Image& img) {
+  size_t n = 0;
+  for (float v : img.data) n += std::isfinite(v) && Imath::half(v).isInfinity();
+  return n;
+}
+
 void write_exr_contents(AtomicOutput& out, const Image& img, PixelType type, const std::string& path) {
   try {
     Imf::Header header(img.width, img.height);
@@ -572,6 +578,7 @@ void write_exr_contents(AtomicOutput& out, const Image& img, PixelType type, con
     // (Always ours: a post command's input may come from another version.)
     md["software"] = std::string("sweep ") + SWEEP_VERSION;
     md["sweep:version"] = SWEEP_VERSION;
+    md.erase("sweep:halfClampedValues");  // about this file's pixels only (below), never inherited
     add_exr_metadata(header, md);
     // RGB with further channels (AOVs, spectral buckets) gets an opaque A: viewers and converters
     // (oiiotool x.exr -o x.png) take the fourth channel as alpha, which would otherwise be Z or a
@@ -589,7 +596,15 @@ void write_exr_contents(AtomicOutput& out, const Image& img, PixelType type, con
     Imf::FrameBuffer fb;
     if (half) {
       halves.resize(img.data.size());
-      for (size_t i = 0; i < halves.size(); ++i) halves[i] = Imath::half(img.data[i]);
+      size_t clamped = 0;
+      for (size_t i = 0; i < halves.size(); ++i) {
+        halves[i] = Imath::half(img.data[i]);
+        if (halves[i].isInfinity() && std::isfinite(img.data[i])) {
+          halves[i] = Imath::half(img.data[i] > 0 ? HALF_MAX : -HALF_MAX);
+          ++clamped;
+        }
+      }
+      if (clamped) header.insert("sweep:halfClampedValues", Imf::DoubleAttribute(double(clamped)));
       for (size_t c = 0; c < nc; ++c)
         fb.insert(img.channels[c], Imf::Slice(Imf::HALF, (char*)(halves.data() + c), nc * sizeof(Imath::half),
                                               size_t(img.width) * nc * sizeof(Imath::half)));

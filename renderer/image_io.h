@@ -65,6 +65,10 @@ class Params;
 Image read_scene_image(Params& p, const std::string& key);
 // EXR with the image's channels and metadata, ZIP compression.
 void write_exr(const std::string& path, const Image& img, PixelType type = PixelType::Float);
+// Finite values that would become ±inf as half floats (|v| ≥ 65520): a half EXR stores them as
+// ±65504, half's largest value, and says how many in its header (sweep:halfClampedValues), so a
+// bright light does not turn into inf (and a deconvolution of it into NaN). Callers warn.
+size_t half_overflow_count(const Image& img);
 class AtomicOutput;
 // The same into an AtomicOutput's temporary, through its descriptor (not renamed here); errors
 // name `path`.

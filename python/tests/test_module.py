@@ -213,6 +213,15 @@ def test_write_read_exr(tmp_path):
     assert b.metadata["note"] == "hi" and b.metadata["n"] == 3
 
 
+def test_half_exr_beyond_range_warns_and_stores_the_largest_half(tmp_path):
+    a = np.array([[1.0, 7e4, -1e6]], np.float32)
+    with pytest.warns(RuntimeWarning, match="2 values beyond half-float's range"):
+        sweep.write_exr(str(tmp_path / "h.exr"), a, half=True)
+    b = sweep.read_exr(str(tmp_path / "h.exr"))
+    assert np.array_equal(b["Y"], np.array([[1.0, 65504.0, -65504.0]], np.float32))
+    assert b.metadata["sweep:halfClampedValues"] == 2
+
+
 def test_keyboard_interrupt_cancels_render(tmp_path):
     scene = sweep.load_scene(CORNELL)  # 256 x 256: minutes at 4096 spp
     out = tmp_path / "never.exr"

@@ -294,3 +294,34 @@ TEST_CASE("an output's temporary renamed away or replaced by a symlink after its
   CHECK(back.data == img.data);
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("half EXR: values beyond half's range are stored as +-65504 and counted in the header, the render warns", "[output][cli]") {
+  // Imath::half turns |v| >= 65520 into inf, and a deconvolution of an inf pixel is NaN everywhere
+  // its PSF reaches: a bright light in a half EXR used to be written as inf without a word.
+  std::string dir = temp_dir("half_range");
+  Image img(5, 1, {"Y"});
+  img.data = {1.f, 65519.f, 65520.f, -1e6f, std::numeric_limits<float>::infinity()};
+  write_exr(dir + "/h.exr", img, PixelType::Half);
+  Image back = read_image(dir + "/h.exr");
+  CHECK(back.data[0] == 1.f);
+  CHECK(back.data[1] == 65504.f);  // rounds to half's largest anyway: not counted
+  CHECK(back.data[2] == 65504.f);
+  CHECK(back.data[3] == -65504.f);
+  CHECK(std::isinf(back.data[4]));  // an inf stays inf: it was one already
+  CHECK(half_overflow_count(img) == 2);
+  CHECK(back.metadata.value("sweep:halfClampedValues", 0.0) == 2.0);
+  // Read back and written again as float, the count is not inherited: it describes a file's pixels.
+  write_exr(dir + "/f.exr", back);
+  CHECK(!read_image(dir + "/f.exr").metadata.contains("sweep:halfClampedValues"));
+
+  // The render command: the light seen directly at 10^6 times its radiance.
+  auto r = run_sweep("render scenes/cornell_diffuse.json -o " + dir + "/r.exr --spp 2 --quiet --no-preview --set film.resolution=[32,32] "
+                     "film.pixel_type=half objects[5].emission.radiance.scale=1e7");
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK(r.err.find("values beyond half-float's range are stored as +-65504") != std::string::npos);
+  Image rendered = read_image(dir + "/r.exr");
+  CHECK(*std::max_element(rendered.data.begin(), rendered.data.end()) == 65504.f);
+  CHECK(rendered.metadata.value("sweep:halfClampedValues", 0.0) > 0);
+  std::filesystem::remove_all(dir);
+}
