@@ -429,7 +429,12 @@ void plan_dataset(const std::string& spec_file, const std::vector<std::string>& 
   std::string plan;
   for (int64_t id = 0; id < items; ++id) plan += plan_item(spec, id, opts.shards).to_json().dump() + "\n";
   std::error_code ec;
-  const bool created = !fs::exists(ds, ec);
+  // The outermost folder this call creates (`ds` or one of its missing parents): removed, with
+  // what is below it, if the plan fails.
+  fs::path outermost;
+  for (fs::path p = fs::absolute(ds, ec).lexically_normal(); !p.empty() && !fs::exists(p, ec) && p != p.parent_path(); p = p.parent_path())
+    outermost = p;
+  const bool created = !outermost.empty();
   fs::create_directories(ds, ec);
   if (ec) throw InputError(ds + ": cannot create: " + ec.message());
   struct RemoveUnlessDone {
@@ -439,7 +444,7 @@ void plan_dataset(const std::string& spec_file, const std::vector<std::string>& 
       std::error_code ignored;
       if (active) fs::remove_all(dir, ignored);
     }
-  } guard{ds, created};
+  } guard{outermost.string(), created};
   // The plan first, dataset.json last: a folder with dataset.json is a complete plan.
   write_text_file(ds + "/plan.jsonl", plan);
   json info = {{"schema", kDatasetSchema},

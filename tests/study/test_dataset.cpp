@@ -379,6 +379,13 @@ TEST_CASE("dataset: a bad spec fails at plan with one line and writes nothing", 
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
     CHECK_FALSE(fs::exists(out));
   }
+  // A plan that fails while writing (here a 100-byte file-size limit) into folders it had to create
+  // removes all of them, not only the innermost (a/b/c used to leave a/b behind).
+  auto r = test::run_sweep("dataset plan " + spec + " -o " + dir + "/a/b/c", "prlimit --fsize=100 -- ");
+  INFO(r.err);
+  CHECK(r.exit_code == 2);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  CHECK_FALSE(fs::exists(dir + "/a"));
 }
 
 TEST_CASE("dataset: the Slurm script is a throttled, requeueable job array over the shards", "[dataset]") {
