@@ -356,8 +356,9 @@ py::object render_py(py::object scene_obj, std::optional<long long> spp, std::op
   return py::cast(std::move(p));
 }
 
-// The CLI's warning for a half EXR whose brightest values were stored as ±65504, as a
-// RuntimeWarning (the file says how many in sweep:halfClampedValues).
+// The CLI's warning for a half EXR whose brightest values will be stored as ±65504, as a
+// RuntimeWarning (the file says how many in sweep:halfClampedValues). Given before the write, so
+// warnings turned into errors raise with nothing written.
 void warn_half_overflow(const std::string& path, const Image& img) {
   if (size_t n = half_overflow_count(img)) {
     std::string msg = path + ": " + std::to_string(n) + " values beyond half-float's range are stored as +-65504 (half=False keeps them)";
@@ -384,11 +385,9 @@ void write_py(PyImage& p, const std::string& path, py::object preview, py::objec
   } else if (preview.cast<bool>() && p.has_beauty && rgb) {
     wo.preview = std::filesystem::path(path).replace_extension(".png").string();
   }
-  {
-    py::gil_scoped_release release;
-    write_render(path, p.img, wo);
-  }
   if (wo.pixel_type == PixelType::Half) warn_half_overflow(path, p.img);
+  py::gil_scoped_release release;
+  write_render(path, p.img, wo);
 }
 
 // The FFT thread count is process-wide (post/fft.h): a call sets it and computes under this lock, so
@@ -746,11 +745,9 @@ class SceneError(ValueError):
             require_metadata_dict(j);
             img.metadata = j;
           }
-          {
-            py::gil_scoped_release release;
-            write_exr(path, img, half ? PixelType::Half : PixelType::Float);
-          }
           if (half) warn_half_overflow(path, img);
+          py::gil_scoped_release release;
+          write_exr(path, img, half ? PixelType::Half : PixelType::Float);
         }, py::arg("path"), py::arg("array"), py::arg("channels") = py::none(), py::arg("metadata") = py::none(),
         py::arg("half") = false,
         "An EXR (atomic) of an H x W [x C] array (channels default Y / R,G,B / R,G,B,A) or an Image");

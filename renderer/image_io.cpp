@@ -234,6 +234,7 @@ AtomicOutput::~AtomicOutput() {
 }
 
 void AtomicOutput::commit() {
+  if (committed_ || fd_ < 0) throw std::logic_error(final_ + ": AtomicOutput committed twice");
   // Data the kernel has accepted may still fail to reach the disk (delayed allocation on a full
   // disk, an I/O error): fsync reports it while the old file is still in place.
   int rc = ::fsync(fd_), e = errno;

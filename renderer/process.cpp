@@ -16,12 +16,17 @@ bool run_process(const std::vector<std::string>& args, const std::string& stdout
   posix_spawn_file_actions_init(&actions);
   if (!stdout_path.empty())
     posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd3 >= 0) posix_spawn_file_actions_adddup2(&actions, fd3, 3);  // dup2 clears close-on-exec
+  // dup2 onto 3 clears close-on-exec, except when the descriptor already is 3 (a no-op before
+  // glibc 2.29): then a copy above it is what is duplicated.
+  int copy_fd = -1;
+  if (fd3 == 3) copy_fd = fcntl(fd3, F_DUPFD_CLOEXEC, 10);
+  if (fd3 >= 0) posix_spawn_file_actions_adddup2(&actions, copy_fd >= 0 ? copy_fd : fd3, 3);
   pid_t pid;
   int status = 0;
   bool ok = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) == 0 && waitpid(pid, &status, 0) == pid &&
             WIFEXITED(status) && WEXITSTATUS(status) == 0;
   posix_spawn_file_actions_destroy(&actions);
+  if (copy_fd >= 0) close(copy_fd);
   return ok;
 }
 

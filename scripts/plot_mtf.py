@@ -31,7 +31,8 @@ def style():
 
 
 def save(fig, out):
-    """Writes the figure through one open() of `out` (PIL would append ".png" to /dev/fd/3)."""
+    """Writes the figure through one open() of `out` (given a name without an extension, such as
+    /dev/fd/3, savefig would append ".png" to it)."""
     name = out.rsplit("/", 1)[-1]
     ext = name.rpartition(".")[2] if "." in name else "png"
     with open(out, "wb") as f:

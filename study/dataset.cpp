@@ -428,23 +428,35 @@ void plan_dataset(const std::string& spec_file, const std::vector<std::string>& 
   // call made is removed again if writing fails: a failed plan leaves nothing behind.
   std::string plan;
   for (int64_t id = 0; id < items; ++id) plan += plan_item(spec, id, opts.shards).to_json().dump() + "\n";
-  std::error_code ec;
-  // The outermost folder this call creates (`ds` or one of its missing parents): removed, with
-  // what is below it, if the plan fails.
-  fs::path outermost;
-  for (fs::path p = fs::absolute(ds, ec).lexically_normal(); !p.empty() && !fs::exists(p, ec) && p != p.parent_path(); p = p.parent_path())
-    outermost = p;
-  const bool created = !outermost.empty();
-  fs::create_directories(ds, ec);
-  if (ec) throw InputError(ds + ": cannot create: " + ec.message());
+  // The folder and any missing parents are made one by one, remembering which this call made: if
+  // the plan fails, `ds` is removed with its files if this call made it, and the parents it made
+  // with rmdir, innermost first, which leaves any another process has put something in since.
   struct RemoveUnlessDone {
-    std::string dir;
-    bool active;
+    std::vector<std::string> made;  // outermost first; the last is ds
+    bool made_ds = false, active = true;
     ~RemoveUnlessDone() {
+      if (!active) return;
       std::error_code ignored;
-      if (active) fs::remove_all(dir, ignored);
+      if (made_ds) fs::remove_all(made.back(), ignored);
+      for (size_t k = made.size() - (made_ds ? 1 : 0); k-- > 0;) ::rmdir(made[k].c_str());
     }
-  } guard{outermost.string(), created};
+  } guard;
+  {
+    // The path as given, not normalised: "x/../y" is what the kernel resolves (x may be a symlink).
+    std::string path = ds;
+    while (path.size() > 1 && path.back() == '/') path.pop_back();
+    for (size_t i = 1; i <= path.size(); ++i) {
+      if (i < path.size() && path[i] != '/') continue;
+      const std::string part = path.substr(0, i);
+      const std::string last = part.substr(part.find_last_of('/') + 1);
+      if (last.empty() || last == "." || last == "..") continue;
+      if (::mkdir(part.c_str(), 0777) == 0) guard.made.push_back(part);
+      else if (errno != EEXIST) throw InputError(ds + ": cannot create " + part + ": " + std::strerror(errno));
+    }
+    std::error_code ec;
+    if (!fs::is_directory(ds, ec)) throw InputError(ds + ": cannot create: a file is in its place");
+    guard.made_ds = !guard.made.empty() && guard.made.back() == path;
+  }
   // The plan first, dataset.json last: a folder with dataset.json is a complete plan.
   write_text_file(ds + "/plan.jsonl", plan);
   json info = {{"schema", kDatasetSchema},

@@ -10,6 +10,7 @@ import stat
 import subprocess
 import threading
 import time
+import warnings
 import _thread
 
 import numpy as np
@@ -220,6 +221,12 @@ def test_half_exr_beyond_range_warns_and_stores_the_largest_half(tmp_path):
     b = sweep.read_exr(str(tmp_path / "h.exr"))
     assert np.array_equal(b["Y"], np.array([[1.0, 65504.0, -65504.0]], np.float32))
     assert b.metadata["sweep:halfClampedValues"] == 2
+    # The warning comes before the write: turned into an error, it leaves no file.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(RuntimeWarning):
+            sweep.write_exr(str(tmp_path / "strict.exr"), a, half=True)
+    assert not os.path.exists(tmp_path / "strict.exr")
 
 
 def test_keyboard_interrupt_cancels_render(tmp_path):

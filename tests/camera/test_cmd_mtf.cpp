@@ -64,3 +64,24 @@ TEST_CASE("sweep mtf: bad input is one line and exit 2", "[mtf][cli]") {
     CHECK(!std::filesystem::exists(out));
   }
 }
+
+TEST_CASE("sweep mtf --plot: the PNG is drawn through the temporary's descriptor and renamed into place", "[mtf][cli]") {
+  // The plot script gets the temporary as /dev/fd/3 (not its name): the PNG must arrive whole,
+  // for the curves and for --table1, and nothing else may be left in the folder.
+  auto dir = std::filesystem::temp_directory_path() / ("sweep_mtf_plot_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  for (const char* mode : {"--bokeh bowl --n-s 3 --n-m 5", "--table1"}) {
+    const auto png = dir / "plot.png";
+    auto r = run_sweep(std::string("mtf ") + mode + " --plot " + png.string());
+    INFO(mode << ": " << r.err);
+    REQUIRE(r.code == 0);
+    std::ifstream f(png, std::ios::binary);
+    std::string head(8, '\0');
+    f.read(head.data(), 8);
+    CHECK(head == "\x89PNG\r\n\x1a\n");
+    CHECK(std::filesystem::file_size(png) > 10000);  // a drawn figure, not an empty file
+    CHECK(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 1);
+    std::filesystem::remove(png);
+  }
+  std::filesystem::remove_all(dir);
+}

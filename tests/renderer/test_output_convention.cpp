@@ -274,13 +274,18 @@ TEST_CASE("an output's temporary renamed away or replaced by a symlink after its
   };
   Image img(8, 5, {"R", "G", "B"});
   for (size_t i = 0; i < img.data.size(); ++i) img.data[i] = float(i) * 0.25f;
-  for (const char* kind : {"exr", "bytes"}) {
+  for (const char* kind : {"exr", "bytes", "unlinked"}) {
     INFO(kind);
     std::ofstream(victim) << "keep";
     const std::string final_path = dir + "/out." + std::string(kind);
     {
       AtomicOutput out(final_path);
       REQUIRE(::unlink(out.temp_path().c_str()) == 0);
+      if (std::string(kind) == "unlinked") {  // renamed away: nothing at the name at all
+        write_file_contents(out, "orphan", 6, final_path);
+        CHECK_THROWS_WITH(out.commit(), Catch::Contains("was replaced by another file"));
+        continue;
+      }
       REQUIRE(::symlink(victim.c_str(), out.temp_path().c_str()) == 0);
       if (std::string(kind) == "exr") write_exr_contents(out, img, PixelType::Float, final_path);
       else write_file_contents(out, "overwritten", 11, final_path);
@@ -324,7 +329,7 @@ TEST_CASE("half EXR: values beyond half's range are stored as +-65504 and counte
   write_exr(dir + "/f.exr", back);
   CHECK(!read_image(dir + "/f.exr").metadata.contains("sweep:halfClampedValues"));
 
-  // The render command: the light seen directly at 10^6 times its radiance.
+  // The render command: the light seen directly, its radiance scale 10^7 instead of 12.
   auto r = run_sweep("render scenes/cornell_diffuse.json -o " + dir + "/r.exr --spp 2 --quiet --no-preview --set film.resolution=[32,32] "
                      "film.pixel_type=half objects[5].emission.radiance.scale=1e7");
   INFO(r.err);
