@@ -183,16 +183,14 @@ TEST_CASE("outputs: a device, FIFO or planted symlink is never written through, 
   struct stat st {};
   REQUIRE(::lstat(fifo.c_str(), &st) == 0);
   CHECK(S_ISFIFO(st.st_mode));
-  // A symlink to a device is another matter: the rename replaces the link, never what it points
-  // to, so it is written (it used to be refused: the check followed the link).
+  // So is a symlink to a device (what /dev/stdout is): the rename would replace the link itself.
   const std::string link = dir + "/link.exr";
   REQUIRE(::symlink("/dev/null", link.c_str()) == 0);
   r = run_sweep("psf --size 17 --A 10 -o " + link);
-  CHECK(r.exit_code == 0);
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("exists and is not a regular file") != std::string::npos);
   REQUIRE(::lstat(link.c_str(), &st) == 0);
-  CHECK(S_ISREG(st.st_mode));
-  REQUIRE(::stat("/dev/null", &st) == 0);
-  CHECK(S_ISCHR(st.st_mode));
+  CHECK(S_ISLNK(st.st_mode));
 
   // The temporary is created exclusively under a random name. Under the old name (the pid and a
   // per-process counter) a symlink planted beforehand was followed and its target overwritten:
