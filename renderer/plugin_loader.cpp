@@ -4,7 +4,11 @@
 #include <elf.h>
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <csignal>
+#include <exception>
 
 #include <cstdlib>
 #include <cstring>
@@ -76,6 +80,56 @@ std::string elf_layout_problem(const std::string& path) {
   return "";
 }
 
+// What loading the library did to a child process that tried it first, or "". dlopen runs the
+// library's static initialisers and maps the libraries it needs: an initialiser that throws ends
+// the process (std::terminate), one that crashes or a truncated library it needs kills it (SIGSEGV,
+// SIGBUS), and one that never returns hangs it; none is an error dlopen could return. In a child
+// (its output discarded, default signal handling, _exit after) that costs the child only. The
+// initialisers therefore run twice, once in the child. No child to spare (fork fails): "".
+std::string load_in_child_problem(const std::string& path) {
+  const pid_t pid = ::fork();
+  if (pid < 0) return "";
+  if (pid == 0) {
+    for (int s : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) std::signal(s, SIG_DFL);
+    if (int null = ::open("/dev/null", O_WRONLY); null >= 0) {
+      ::dup2(null, STDOUT_FILENO);
+      ::dup2(null, STDERR_FILENO);
+    }
+    // An initialiser's exception leaves dlopen by unwinding (or ends in std::terminate where the
+    // compiler took glibc's noexcept at its word): either way the child stops here, with 4. The
+    // call goes through a volatile pointer of a type that may throw: called directly (or through a
+    // pointer the compiler can see through), the catch would be dropped as unreachable.
+    std::set_terminate([] { ::_exit(4); });
+    void* (*volatile open_library)(const char*, int) = &dlopen;
+    int code = 3;
+    try {
+      code = open_library(path.c_str(), RTLD_NOW | RTLD_LOCAL) ? 0 : 3;
+    } catch (...) {
+      code = 4;
+    }
+    ::_exit(code);
+  }
+  constexpr int kLimitMs = 30000;
+  int status = 0;
+  for (int waited_ms = 0;; ++waited_ms) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid) break;
+    if (r < 0 && errno != EINTR) return "";
+    if (waited_ms >= kLimitMs) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      return "still loading after 30 s in a trial process (a static initialiser that never returns?)";
+    }
+    ::usleep(1000);
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 4)
+    return "a static initialiser of it (or of a library it needs) throws an exception, tried in a trial process";
+  if (WIFSIGNALED(status))
+    return std::string("loading it killed a trial process (") + strsignal(WTERMSIG(status)) +
+           "): a static initialiser that throws or crashes, or a library it needs that is truncated or damaged";
+  return "";
+}
+
 }  // namespace
 
 void load_plugin(const std::string& name_or_path, const std::string& base_dir, const std::string& context) {
@@ -106,6 +160,8 @@ void load_plugin(const std::string& name_or_path, const std::string& base_dir, c
   // RTLD_LOCAL: two plugins cannot replace each other's symbols. The handle is never closed: the
   // registrations point into the library.
   if (std::string problem = elf_layout_problem(canon.string()); !problem.empty())
+    throw InputError(context + ": cannot load plugin " + p.string() + ": " + problem);
+  if (std::string problem = load_in_child_problem(canon.string()); !problem.empty())
     throw InputError(context + ": cannot load plugin " + p.string() + ": " + problem);
   if (!dlopen(canon.c_str(), RTLD_NOW | RTLD_LOCAL)) {
     const char* e = dlerror();

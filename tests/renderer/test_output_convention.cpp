@@ -338,3 +338,35 @@ TEST_CASE("half EXR: values beyond half's range are stored as +-65504 and counte
   CHECK(rendered.metadata.value("sweep:halfClampedValues", 0.0) > 0);
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("plugins whose loading kills the process (a throwing initialiser, a truncated library it needs): one line, exit 2", "[output][cli]") {
+  // dlopen runs static initialisers and maps the libraries a plugin needs: a throwing initialiser
+  // ended sweep in std::terminate (exit 134), a dependency cut short killed it with SIGBUS (135).
+  // They are now tried in a child process first. The libraries are compiled here with the system
+  // compiler (skipped without one).
+  if (std::system("command -v c++ > /dev/null 2>&1") != 0) {
+    WARN("no c++ compiler on PATH; skipped");
+    return;
+  }
+  const std::string dir = temp_dir("plugin_trial");
+  std::ofstream(dir + "/throws.cpp") << "#include <stdexcept>\nstruct T { T() { throw std::runtime_error(\"init\"); } } t;\n";
+  std::ofstream(dir + "/dep.cpp") << "#include <vector>\nstd::vector<int> big(100000, 7);\nextern \"C\" int dep_value() { return big[5]; }\n";
+  std::ofstream(dir + "/user.cpp") << "extern \"C\" int dep_value();\nstruct U { int v; U() : v(dep_value()) {} } u;\n";
+  const std::string cd = "cd '" + dir + "' && ";
+  REQUIRE(std::system((cd + "c++ -shared -fPIC -o libthrows.so throws.cpp && c++ -shared -fPIC -o libdep.so dep.cpp && "
+                            "c++ -shared -fPIC -o libuser.so user.cpp -L. -ldep -Wl,-rpath,'$ORIGIN' && "
+                            "head -c 3000 libdep.so > cut && mv cut libdep.so").c_str()) == 0);
+  struct Case {
+    const char* lib;
+    const char* expect;
+  } cases[] = {{"libthrows.so", "throws an exception"}, {"libuser.so", "killed a trial process (Bus error)"}};
+  for (const Case& c : cases) {
+    auto r = run_sweep("psf --plugin " + dir + "/" + c.lib + " --size 9 -o " + dir + "/never.exr");
+    INFO(c.lib << ": " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK(r.err.find(c.expect) != std::string::npos);
+    CHECK(!std::filesystem::exists(dir + "/never.exr"));
+  }
+  std::filesystem::remove_all(dir);
+}
