@@ -86,8 +86,8 @@ void require_output_file(const std::string& path, const std::string& flag, std::
   if (path.empty()) return;
   require_output_directory(path, flag);
   // Checked again when the output is renamed into place; here it fails before any work is done.
-  // stat, not lstat: a symlink to a device is refused too, because the rename would replace the
-  // link (-o /dev/stdout would turn the system's /dev/stdout into a file).
+  // stat, not lstat: a symlink to a device is refused too (out.exr -> /dev/null asks for the data
+  // to go nowhere; the rename would instead replace the link with a file).
   if (struct stat st{}; ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
     throw InputError(flag + " " + path + ": exists and is not a regular file");
   const std::string ext = lowercase_extension(path);
@@ -250,8 +250,11 @@ void AtomicOutput::commit() {
   fd_ = -1;
   std::error_code ec;
   // Renaming over a device, a FIFO or a socket would replace it (as root, /dev/full became a
-  // 369-byte file): only a regular file (or nothing) is replaced. A folder fails in rename itself.
-  if (struct stat st{}; ::stat(final_.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode))
+  // 369-byte file), and over a symlink to anything but a regular file it would replace the link:
+  // only a regular file, a link to one, or nothing is replaced. A real folder fails in rename.
+  struct stat st{}, link{};
+  if (::stat(final_.c_str(), &st) == 0 && !S_ISREG(st.st_mode) &&
+      !(S_ISDIR(st.st_mode) && ::lstat(final_.c_str(), &link) == 0 && !S_ISLNK(link.st_mode)))
     throw InputError(final_ + ": cannot write output: exists and is not a regular file");
   fs::rename(temp_, final_, ec);
   if (ec) throw InputError(final_ + ": cannot write output: " + ec.message());

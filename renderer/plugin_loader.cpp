@@ -3,10 +3,15 @@
 #include <dlfcn.h>
 #include <elf.h>
 #include <fcntl.h>
+#include <dirent.h>
+#include <pthread.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <exception>
 
@@ -80,17 +85,44 @@ std::string elf_layout_problem(const std::string& path) {
   return "";
 }
 
+// True in a trial child (below): a plugin its static initialisers load is opened directly there,
+// without the lock (held by the parent's thread, which the child does not have) or another trial.
+bool g_in_trial_child = false;
+
+bool single_threaded() {
+  DIR* d = ::opendir("/proc/self/task");
+  if (!d) return false;
+  int n = 0;
+  while (const dirent* e = ::readdir(d))
+    if (e->d_name[0] != '.') ++n;
+  ::closedir(d);
+  return n == 1;
+}
+
 // What loading the library did to a child process that tried it first, or "". dlopen runs the
 // library's static initialisers and maps the libraries it needs: an initialiser that throws ends
 // the process (std::terminate), one that crashes or a truncated library it needs kills it (SIGSEGV,
-// SIGBUS), and one that never returns hangs it; none is an error dlopen could return. In a child
-// (its output discarded, default signal handling, _exit after) that costs the child only. The
-// initialisers therefore run twice, once in the child. No child to spare (fork fails): "".
+// SIGBUS), one that never returns hangs it; none is an error dlopen could return. In a child (its
+// output discarded, every signal at its default, killed if this process dies, _exit after) that
+// costs the child only, and the initialisers run twice. Best effort: only while this process has
+// one thread (a fork copies no other thread, and a lock one of them held, the dynamic loader's
+// among them, would stay locked in the child), and not where fork fails; then "", and the plugin
+// is loaded directly, as before.
 std::string load_in_child_problem(const std::string& path) {
+  if (g_in_trial_child || !single_threaded()) return "";
+  sigset_t all, old;
+  sigfillset(&all);
+  ::pthread_sigmask(SIG_SETMASK, &all, &old);  // no handler of ours may run in the child
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
-  if (pid < 0) return "";
   if (pid == 0) {
-    for (int s : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) std::signal(s, SIG_DFL);
+    g_in_trial_child = true;
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(0);
+    for (int s = 1; s < NSIG; ++s) std::signal(s, SIG_DFL);  // SIGBUS kills, whoever installed a handler
+    sigset_t none;
+    sigemptyset(&none);
+    ::pthread_sigmask(SIG_SETMASK, &none, nullptr);
     if (int null = ::open("/dev/null", O_WRONLY); null >= 0) {
       ::dup2(null, STDOUT_FILENO);
       ::dup2(null, STDERR_FILENO);
@@ -109,24 +141,29 @@ std::string load_in_child_problem(const std::string& path) {
     }
     ::_exit(code);
   }
-  constexpr int kLimitMs = 30000;
+  ::pthread_sigmask(SIG_SETMASK, &old, nullptr);
+  if (pid < 0) return "";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   int status = 0;
-  for (int waited_ms = 0;; ++waited_ms) {
+  for (;;) {
     const pid_t r = ::waitpid(pid, &status, WNOHANG);
     if (r == pid) break;
-    if (r < 0 && errno != EINTR) return "";
-    if (waited_ms >= kLimitMs) {
+    if (r < 0 && errno != EINTR) return "";  // reaped by someone else (SIGCHLD ignored): no verdict
+    if (std::chrono::steady_clock::now() > deadline) {
       ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
+      while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
       return "still loading after 30 s in a trial process (a static initialiser that never returns?)";
     }
     ::usleep(1000);
   }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 4)
-    return "a static initialiser of it (or of a library it needs) throws an exception, tried in a trial process";
   if (WIFSIGNALED(status))
     return std::string("loading it killed a trial process (") + strsignal(WTERMSIG(status)) +
-           "): a static initialiser that throws or crashes, or a library it needs that is truncated or damaged";
+           "): a static initialiser that crashes, or a library it needs that is truncated or damaged";
+  const int code = WEXITSTATUS(status);
+  if (code == 4) return "a static initialiser of it (or of a library it needs) throws an exception, tried in a trial process";
+  if (code != 0 && code != 3)  // 3: dlopen refused it, which the real dlopen reports
+    return "a static initialiser ended a trial process with exit status " + std::to_string(code);
   return "";
 }
 
@@ -136,7 +173,8 @@ void load_plugin(const std::string& name_or_path, const std::string& base_dir, c
   // Recursive: a plugin's static initialiser may load another plugin.
   static std::recursive_mutex mutex;
   static std::map<std::string, std::string> loaded;  // canonical path -> "" or the error it gave
-  std::lock_guard<std::recursive_mutex> lock(mutex);
+  std::unique_lock<std::recursive_mutex> lock(mutex, std::defer_lock);
+  if (!g_in_trial_child) lock.lock();
   fs::path p;
   if (is_path(name_or_path)) {
     p = name_or_path;
@@ -161,8 +199,10 @@ void load_plugin(const std::string& name_or_path, const std::string& base_dir, c
   // registrations point into the library.
   if (std::string problem = elf_layout_problem(canon.string()); !problem.empty())
     throw InputError(context + ": cannot load plugin " + p.string() + ": " + problem);
-  if (std::string problem = load_in_child_problem(canon.string()); !problem.empty())
-    throw InputError(context + ": cannot load plugin " + p.string() + ": " + problem);
+  if (std::string problem = load_in_child_problem(canon.string()); !problem.empty()) {
+    loaded[canon.string()] = "cannot load plugin " + p.string() + ": " + problem;  // not tried again
+    throw InputError(context + ": " + loaded[canon.string()]);
+  }
   if (!dlopen(canon.c_str(), RTLD_NOW | RTLD_LOCAL)) {
     const char* e = dlerror();
     std::string msg = e ? e : "unknown error";

@@ -450,12 +450,20 @@ void plan_dataset(const std::string& spec_file, const std::vector<std::string>& 
       const std::string part = path.substr(0, i);
       const std::string last = part.substr(part.find_last_of('/') + 1);
       if (last.empty() || last == "." || last == "..") continue;
-      if (::mkdir(part.c_str(), 0777) == 0) guard.made.push_back(part);
-      else if (errno != EEXIST) throw InputError(ds + ": cannot create " + part + ": " + std::strerror(errno));
+      if (::mkdir(part.c_str(), 0777) == 0) {
+        guard.made.push_back(part);
+      } else if (const int e = errno; e != EEXIST) {
+        std::error_code ec;  // some network filesystems say EACCES for a folder that exists
+        if (!fs::is_directory(part, ec)) throw InputError(ds + ": cannot create " + part + ": " + std::strerror(e));
+      }
     }
     std::error_code ec;
-    if (!fs::is_directory(ds, ec)) throw InputError(ds + ": cannot create: a file is in its place");
-    guard.made_ds = !guard.made.empty() && guard.made.back() == path;
+    if (ds.empty()) throw InputError("-o: expected a folder, got an empty name");
+    if (!fs::is_directory(ds, ec)) throw InputError(ds + ": cannot create the folder: a file is in its place");
+    // Whether the folder the name leads to (whatever "." or ".." it ends in) is one this call made.
+    struct stat named{}, last{};
+    guard.made_ds = !guard.made.empty() && ::stat(ds.c_str(), &named) == 0 && ::stat(guard.made.back().c_str(), &last) == 0 &&
+                    named.st_dev == last.st_dev && named.st_ino == last.st_ino;
   }
   // The plan first, dataset.json last: a folder with dataset.json is a complete plan.
   write_text_file(ds + "/plan.jsonl", plan);

@@ -359,7 +359,9 @@ TEST_CASE("plugins whose loading kills the process (a throwing initialiser, a tr
   struct Case {
     const char* lib;
     const char* expect;
-  } cases[] = {{"libthrows.so", "throws an exception"}, {"libuser.so", "killed a trial process (Bus error)"}};
+  // (Under AddressSanitizer, whose SIGBUS handler a child cannot reset, the trial child exits 1
+  // after ASan's report instead of dying of the signal: refused all the same, in other words.)
+  } cases[] = {{"libthrows.so", "throws an exception"}, {"libuser.so", test::kAddressSanitizer ? "trial process" : "killed a trial process (Bus error)"}};
   for (const Case& c : cases) {
     auto r = run_sweep("psf --plugin " + dir + "/" + c.lib + " --size 9 -o " + dir + "/never.exr");
     INFO(c.lib << ": " << r.err);

@@ -54,6 +54,7 @@ int run(const std::string& args) {
 // id -> files (name -> xxh64) from every shard's manifest: the "manifest contents" that must agree.
 std::map<int64_t, json> manifest_files(const std::string& ds) {
   std::map<int64_t, json> out;
+  if (!fs::exists(ds + "/manifest")) return out;  // a run that failed before making it
   for (auto& e : fs::directory_iterator(ds + "/manifest")) {
     std::ifstream f(e.path());
     for (std::string line; std::getline(f, line);)
@@ -67,6 +68,7 @@ std::map<int64_t, json> manifest_files(const std::string& ds) {
 }
 
 bool no_temporaries(const std::string& ds) {
+  if (!fs::exists(ds + "/items")) return true;  // a run that failed before making it (at the lowest memory limits)
   for (auto& e : fs::directory_iterator(ds + "/items"))
     if (e.path().filename().string().rfind(".tmp-", 0) == 0) return false;
   return true;
