@@ -66,9 +66,14 @@ void plot(const std::string& json_text, const std::string& png, bool is_table1) 
   if (is_table1) args.push_back("--table1");
   args.push_back(tmp.string());
   args.push_back("/dev/fd/3");  // the temporary itself, not its name (--plot is always a .png)
-  bool ok = run_process(args, "", out.fd());
+  std::string err;
+  bool ok = run_process(args, "", out.fd(), &err);
   std::filesystem::remove(tmp);
-  if (!ok) throw std::runtime_error("plotting failed: /usr/bin/python3 " + script);
+  if (!ok) {  // a full disk, typically: the traceback's last line says why
+    while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+    std::string why = err.substr(err.find_last_of('\n') + 1);
+    throw InputError("--plot " + png + ": cannot draw the plot: " + (why.empty() ? "scripts/plot_mtf.py failed" : printable_line(why)));
+  }
   out.commit();
 }
 

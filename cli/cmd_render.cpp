@@ -65,9 +65,8 @@ int run(const Opts& o) {
   }
   write_render(o.output, r.image, wo);
   if (wo.pixel_type == PixelType::Half)
-    if (size_t n = half_overflow_count(r.image))
-      std::fprintf(stderr, "sweep: warning: %s: %zu values beyond half-float's range are stored as +-65504 (film.pixel_type float keeps them)\n",
-                   o.output.c_str(), n);
+    if (std::string w = half_overflow_warning(o.output, r.image); !w.empty())
+      std::fprintf(stderr, "sweep: warning: %s (film.pixel_type float keeps them)\n", w.c_str());
   if (!o.quiet) {
     std::printf("wrote %s%s%s: %dx%d, %d spp, %.2fs (%.0f camera samples/s, %.0f rays/s)\n", o.output.c_str(),
                 preview.empty() ? "" : " and ", preview.c_str(), scene->film.width, scene->film.height, r.spp, r.seconds,

@@ -360,8 +360,8 @@ py::object render_py(py::object scene_obj, std::optional<long long> spp, std::op
 // RuntimeWarning (the file says how many in sweep:halfClampedValues). Given before the write, so
 // warnings turned into errors raise with nothing written.
 void warn_half_overflow(const std::string& path, const Image& img) {
-  if (size_t n = half_overflow_count(img)) {
-    std::string msg = path + ": " + std::to_string(n) + " values beyond half-float's range are stored as +-65504 (half=False keeps them)";
+  if (std::string msg = half_overflow_warning(path, img); !msg.empty()) {
+    msg += " (half=False keeps them)";
     if (PyErr_WarnEx(PyExc_RuntimeWarning, msg.c_str(), 1) != 0) throw py::error_already_set();
   }
 }

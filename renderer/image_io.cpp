@@ -252,10 +252,12 @@ void AtomicOutput::commit() {
   // Renaming over a device, a FIFO or a socket would replace it (as root, /dev/full became a
   // 369-byte file), and over a symlink to anything but a regular file it would replace the link:
   // only a regular file, a link to one, or nothing is replaced. A real folder fails in rename.
-  struct stat st{}, link{};
-  if (::stat(final_.c_str(), &st) == 0 && !S_ISREG(st.st_mode) &&
-      !(S_ISDIR(st.st_mode) && ::lstat(final_.c_str(), &link) == 0 && !S_ISLNK(link.st_mode)))
-    throw InputError(final_ + ": cannot write output: exists and is not a regular file");
+  if (struct stat st{}; ::lstat(final_.c_str(), &st) == 0) {
+    const bool link = S_ISLNK(st.st_mode);
+    const bool target_known = !link || ::stat(final_.c_str(), &st) == 0;  // a dangling link is replaced
+    if (target_known && !S_ISREG(st.st_mode) && (link || !S_ISDIR(st.st_mode)))
+      throw InputError(final_ + ": cannot write output: exists and is not a regular file");
+  }
   fs::rename(temp_, final_, ec);
   if (ec) throw InputError(final_ + ": cannot write output: " + ec.message());
   committed_ = true;
@@ -567,10 +569,18 @@ void write_exr(const std::string& path, const Image& img, PixelType type) {
   out.commit();
 }
 
+// A finite value whose half float would be ±inf.
+static bool overflows_half(float v) { return std::isfinite(v) && Imath::half(v).isInfinity(); }
+
 size_t half_overflow_count(const Image& img) {
   size_t n = 0;
-  for (float v : img.data) n += std::isfinite(v) && Imath::half(v).isInfinity();
+  for (float v : img.data) n += overflows_half(v);
   return n;
+}
+
+std::string half_overflow_warning(const std::string& path, const Image& img) {
+  const size_t n = half_overflow_count(img);
+  return n ? path + ": " + std::to_string(n) + " values beyond half-float's range are stored as +-65504" : "";
 }
 
 void write_exr_contents(AtomicOutput& out, const Image& img, PixelType type, const std::string& path) {
@@ -604,11 +614,10 @@ void write_exr_contents(AtomicOutput& out, const Image& img, PixelType type, con
       halves.resize(img.data.size());
       size_t clamped = 0;
       for (size_t i = 0; i < halves.size(); ++i) {
-        halves[i] = Imath::half(img.data[i]);
-        if (halves[i].isInfinity() && std::isfinite(img.data[i])) {
-          halves[i] = Imath::half(img.data[i] > 0 ? HALF_MAX : -HALF_MAX);
-          ++clamped;
-        }
+        const float v = img.data[i];
+        const bool over = overflows_half(v);
+        halves[i] = Imath::half(over ? std::copysign(HALF_MAX, v) : v);
+        clamped += over;
       }
       if (clamped) header.insert("sweep:halfClampedValues", Imf::DoubleAttribute(double(clamped)));
       for (size_t c = 0; c < nc; ++c)

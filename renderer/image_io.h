@@ -69,6 +69,8 @@ void write_exr(const std::string& path, const Image& img, PixelType type = Pixel
 // ±65504, half's largest value, and says how many in its header (sweep:halfClampedValues), so a
 // bright light does not turn into inf (and a deconvolution of it into NaN). Callers warn.
 size_t half_overflow_count(const Image& img);
+// The warning for them, "path: N values beyond half-float's range are stored as +-65504", or "".
+std::string half_overflow_warning(const std::string& path, const Image& img);
 class AtomicOutput;
 // The same into an AtomicOutput's temporary, through its descriptor (not renamed here); errors
 // name `path`.

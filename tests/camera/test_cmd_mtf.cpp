@@ -1,8 +1,11 @@
-// `sweep mtf` as a command: the --table1 --json contract, and bad input (one line, exit 2).
+// `sweep mtf` as a command: the --table1 --json contract, bad input (one line, exit 2), and --plot
+// (the PNG through the temporary's descriptor; a full disk is one line).
 #include <catch2/catch.hpp>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -83,5 +86,34 @@ TEST_CASE("sweep mtf --plot: the PNG is drawn through the temporary's descriptor
     CHECK(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 1);
     std::filesystem::remove(png);
   }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("sweep mtf --plot on a full disk: one line, exit 2, nothing left", "[mtf][cli][output]") {
+  // The plot script's traceback used to reach stderr, and the command then said "internal error"
+  // (exit 1). A 40 KiB tmpfs in a private mount namespace (needs root and unshare -m) holds no
+  // figure (~60 KB).
+  if (geteuid() != 0 || std::system("unshare -m true > /dev/null 2>&1") != 0) {
+    WARN("needs root and unshare -m to mount a small tmpfs; skipped");
+    return;
+  }
+  auto dir = std::filesystem::temp_directory_path() / ("sweep_mtf_full_" + std::to_string(::getpid()));
+  const std::string mnt = (dir / "disk").string();
+  std::filesystem::create_directories(mnt);
+  std::ofstream(dir / "run.sh") << "mount -t tmpfs -o size=40k sweep-mtf-full '" << mnt << "' || exit 90\n"
+                                << SWEEP_BINARY << " mtf --bokeh bowl --n-s 3 --n-m 5 --plot '" << mnt << "/p.png' > /dev/null 2> '"
+                                << dir.string() << "/err'\necho $? > '" << dir.string() << "/rc'\nls -A '" << mnt << "' > '"
+                                << dir.string() << "/ls'\n";
+  REQUIRE(std::system(("unshare -m sh '" + (dir / "run.sh").string() + "'").c_str()) == 0);
+  auto slurp = [](const std::filesystem::path& p) {
+    std::ifstream f(p);
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  };
+  const std::string err = slurp(dir / "err");
+  INFO(err);
+  CHECK(slurp(dir / "rc") == "2\n");
+  CHECK(std::count(err.begin(), err.end(), '\n') == 1);
+  CHECK(err.find("No space left on device") != std::string::npos);
+  CHECK(slurp(dir / "ls").empty());
   std::filesystem::remove_all(dir);
 }
