@@ -56,19 +56,20 @@ MtfSetup parse(const Opts& o) {
   return s;
 }
 
-// Runs scripts/plot_mtf.py (renderer/process.h: no shell) into a temporary PNG that is renamed only when the script succeeds.
+// Runs scripts/plot_mtf.py (renderer/process.h: no shell) into a temporary PNG that is renamed only
+// when the script succeeds. Its JSON input is a temporary too, never committed, given as its stdin:
+// a signal or a failure removes both (a /tmp/sweep_mtf_PID.json used to survive SIGTERM).
 void plot(const std::string& json_text, const std::string& png, bool is_table1) {
   std::string script = data_file("scripts/plot_mtf.py");
-  auto tmp = std::filesystem::temp_directory_path() / ("sweep_mtf_" + std::to_string(::getpid()) + ".json");
-  write_text_file(tmp.string(), json_text);
+  AtomicOutput data(png + ".json");
+  write_file_contents(data, json_text.data(), json_text.size(), png);
   AtomicOutput out(png);
   std::vector<std::string> args = {"/usr/bin/python3", script};
   if (is_table1) args.push_back("--table1");
-  args.push_back(tmp.string());
+  args.push_back("/dev/stdin");
   args.push_back("/dev/fd/3");  // the temporary itself, not its name (--plot is always a .png)
   std::string err;
-  bool ok = run_process(args, "", out.fd(), &err);
-  std::filesystem::remove(tmp);
+  bool ok = run_process(args, "", out.fd(), &err, data.fd());
   if (!ok) {  // a full disk, typically: the traceback's last line says why
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
     std::string why = err.substr(err.find_last_of('\n') + 1);

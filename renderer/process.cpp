@@ -9,7 +9,7 @@
 
 namespace sweep {
 
-bool run_process(const std::vector<std::string>& args, const std::string& stdout_path, int fd3, std::string* stderr_text) {
+bool run_process(const std::vector<std::string>& args, const std::string& stdout_path, int fd3, std::string* stderr_text, int stdin_fd) {
   std::vector<std::string> copy = args;  // posix_spawn takes char*, not const char*
   std::vector<char*> argv;
   for (auto& a : copy) argv.push_back(a.data());
@@ -18,6 +18,8 @@ bool run_process(const std::vector<std::string>& args, const std::string& stdout
   posix_spawn_file_actions_init(&actions);
   if (!stdout_path.empty())
     posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  // stdin first: stdin_fd may itself be 3, which the next action replaces.
+  if (stdin_fd >= 0) posix_spawn_file_actions_adddup2(&actions, stdin_fd, STDIN_FILENO);
   // dup2 onto 3 clears close-on-exec, except when the descriptor already is 3 (a no-op before
   // glibc 2.29): then a copy above it is what is duplicated.
   int copy_fd = -1;

@@ -86,6 +86,17 @@ TEST_CASE("sweep mtf --plot: the PNG is drawn through the temporary's descriptor
     CHECK(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 1);
     std::filesystem::remove(png);
   }
+  // SIGTERM while the script draws: the PNG and the script's JSON input (a temporary beside it,
+  // given as its stdin; it used to be /tmp/sweep_mtf_PID.json, left behind) are both removed.
+  const std::string cmd = std::string(SWEEP_BINARY) + " mtf --bokeh bowl --plot '" + (dir / "sig.png").string() + "' > /dev/null 2>&1 & p=$!; sleep 0.2; kill -TERM $p; wait $p; echo $?";
+  FILE* f = popen(cmd.c_str(), "r");
+  REQUIRE(f);
+  char rc[16] = {};
+  REQUIRE(fgets(rc, sizeof rc, f));
+  pclose(f);
+  INFO("exit " << rc);
+  CHECK(std::string(rc) == "143\n");
+  CHECK(std::filesystem::is_empty(dir));
   std::filesystem::remove_all(dir);
 }
 
