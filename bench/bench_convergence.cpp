@@ -8,7 +8,11 @@
 // reach σ = 1e-3 (the paper's sensor noise) extrapolate that fit and price each sample at the
 // largest count's measured CPU time per sample. --quick: a 96² crop of the same camera (same pixel
 // pitch) at 16-256 spp, a smoke run for the test suite.
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
+
+#include "renderer/error.h"
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -44,15 +48,29 @@ json run(const BenchOptions& o) {
   const std::vector<CameraCase> cases = {
       {"bowl", {"camera.bokeh.type=bowl"}},
       {"disc", {"camera.bokeh.type=disc"}},
+      // The same two without aimed lens-time sampling (camera/lens_time_aim.h): what it gains.
+      {"bowl_unaimed", {"camera.bokeh.type=bowl", "camera.aimed_sampling=false"}},
+      {"disc_unaimed", {"camera.bokeh.type=disc", "camera.aimed_sampling=false"}},
       {"thin_lens",
        {"camera.type=thin_lens", "camera.focus_near=null", "camera.focus_far=null", "camera.sweep=null",
         "camera.magnification=null", "camera.focus_distance=1", "camera.bokeh.type=disc", "objects[0].placement.s=0.5"}},
   };
+  std::vector<std::string> wanted;
+  for (size_t a = 0; a < o.cases.size();) {
+    size_t b = o.cases.find(',', a);
+    if (b == std::string::npos) b = o.cases.size();
+    wanted.push_back(o.cases.substr(a, b - a));
+    a = b + 1;
+  }
+  for (const std::string& w : wanted)
+    if (std::none_of(cases.begin(), cases.end(), [&](const CameraCase& c) { return w == c.name; }))
+      throw InputError("--cases: unknown case \"" + w + "\" (bowl, disc, bowl_unaimed, disc_unaimed, thin_lens)");
   const double full_pixels = 384.0 * 384.0;
   json out;
   out["scene"] = "scenes/textured_plane.json" + std::string(o.quick ? " (96x96 crop)" : " 384x384");
   out["noise_definition"] = "RMS over pixels and sRGB channels of (seed 1 - seed 2)/sqrt(2)";
   for (const CameraCase& cc : cases) {
+    if (!wanted.empty() && std::find(wanted.begin(), wanted.end(), cc.name) == wanted.end()) continue;
     std::vector<std::string> sets = size_sets;
     sets.insert(sets.end(), cc.sets.begin(), cc.sets.end());
     auto scene = load_scene(file, sets);

@@ -32,6 +32,17 @@ class BowlBokeh final : public Bokeh {
     r = std::clamp(r, 0.0, 1.0);
     return 1 - std::sqrt(1 - r * r);
   }
+  // Along a chord of half-length h = √(1 − d²), 1 − r² = h² − x²: the density 1/(2π√(h² − x²))
+  // integrates to asin(x/h)/(2π).
+  bool has_chord() const override { return true; }
+  double chord_integral(double d, double x) const override {
+    const double h = std::sqrt(std::max(0.0, 1 - d * d));
+    return h > 0 ? std::asin(std::clamp(x / h, -1.0, 1.0)) / (2 * kPiD) : 0;
+  }
+  double chord_inverse(double d, double v) const override {
+    const double h = std::sqrt(std::max(0.0, 1 - d * d));
+    return h * std::sin(std::clamp(2 * kPiD * v, -kPiD / 2, kPiD / 2));
+  }
 };
 
 BokehRegistry::Registration reg("bowl", [](Params&) { return std::make_unique<BowlBokeh>(); });

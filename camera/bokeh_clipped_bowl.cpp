@@ -42,6 +42,22 @@ class ClippedBowlBokeh final : public Bokeh {
     if (r2 <= rc2_) return alpha_ * (1 - std::sqrt(1 - r2)) / eta_;
     return std::min(1.0, (inner_mass_ + r2 - rc2_) / eta_);
   }
+  // Along a chord of half-length h = √(1 − d²): the bowl part (|x| <= x_c = √(r_c² − d²)) gives
+  // α·asin(x/h)/(2πη), the open annulus beyond it 1/(πη) per unit length.
+  bool has_chord() const override { return true; }
+  double chord_integral(double d, double x) const override {
+    const double h = std::sqrt(std::max(0.0, 1 - d * d)), xc = std::sqrt(std::max(0.0, rc2_ - d * d));
+    if (h <= 0) return 0;
+    const double a = std::min(std::abs(x), h);
+    const double v = alpha_ * std::asin(std::min(a, xc) / h) / (2 * kPiD * eta_) + std::max(0.0, a - xc) / (kPiD * eta_);
+    return std::copysign(v, x);
+  }
+  double chord_inverse(double d, double v) const override {
+    const double h = std::sqrt(std::max(0.0, 1 - d * d)), xc = std::sqrt(std::max(0.0, rc2_ - d * d));
+    const double a = std::abs(v), vc = alpha_ * std::asin(h > 0 ? xc / h : 0) / (2 * kPiD * eta_);
+    const double x = a <= vc ? h * std::sin(std::min(kPiD / 2, a * 2 * kPiD * eta_ / alpha_)) : std::min(h, xc + (a - vc) * kPiD * eta_);
+    return std::copysign(x, v);
+  }
   json describe() const override {
     return {{"type", name()}, {"alpha", alpha_}, {"efficiency", eta_}, {"clip_radius", std::sqrt(rc2_)}};
   }

@@ -19,6 +19,16 @@ class DiscBokeh final : public Bokeh {
   double efficiency() const override { return 1; }
   bool radially_symmetric() const override { return true; }
   double radial_cdf(double r) const override { return std::clamp(r * r, 0.0, 1.0); }
+  // Constant density along any chord: its integral is the clamped length over π.
+  bool has_chord() const override { return true; }
+  double chord_integral(double d, double x) const override {
+    const double h = std::sqrt(std::max(0.0, 1 - d * d));
+    return std::clamp(x, -h, h) / kPiD;
+  }
+  double chord_inverse(double d, double v) const override {
+    const double h = std::sqrt(std::max(0.0, 1 - d * d));
+    return std::clamp(v * kPiD, -h, h);
+  }
 };
 
 BokehRegistry::Registration reg("disc", [](Params&) { return std::make_unique<DiscBokeh>(); });

@@ -16,6 +16,9 @@
 //                  | "physical" (pixel = sensor coordinate / p: the image breathes by v(t)/v_ref, and
 //                    irradiance falls as (v_ref/v(t))², which the sample weight carries)
 //   "exposure": T seconds (default 1), "shutter": "box"
+//   "aimed_sampling": focus_sweep only, true (default) | false: draw lens and time jointly for what
+//                  each pixel's central ray sees (aim(), camera/lens_time_aim.h), for bokehs with
+//                  chord integrals (disc, bowl, clipped_bowl); false draws them independently
 //
 // The paper's dictionary (compensated, diopter-linear): A = v_ref·D/p pixels, w = δ, S = δ·T, and per
 // point s = 1/z − D_c, m = (v_ref/p)·V/z. dictionary() and point_dictionary() return them.
@@ -28,11 +31,15 @@
 #include <cmath>
 
 #include "camera/lens_geometry.h"
+#include "camera/lens_time_aim.h"
 
 namespace sweep {
 namespace {
 
 enum class SweepLaw { DiopterLinear, SensorLinear };
+
+// The largest E[weight²] (camera/lens_time_aim.h) at which a pixel is still aimed (see aim()).
+constexpr double kMaxWeightMoment = 1.5;
 
 class SweptThinLens final : public Camera {
  public:
@@ -45,6 +52,7 @@ class SweptThinLens final : public Camera {
                ? SweepLaw::SensorLinear
                : SweepLaw::DiopterLinear;
     physical_ = sweeping && p.get_enum("magnification", {"compensated", "physical"}, "compensated") == "physical";
+    aimed_ = sweeping && p.get_bool("aimed_sampling", true);
     const double f = g_.focal_length;
     auto diopters_of = [&](const std::string& key) -> double {
       if (p.has(key) && p.get_json(key).is_string()) {
@@ -102,7 +110,19 @@ class SweptThinLens final : public Camera {
   }
 
   std::optional<CameraRay> generate_ray(const CameraSample& s) const override {
-    const double t = (double(s.time) - 0.5) * T_;
+    if (s.aim && aimed_) {
+      AimedLensTime a = sample_aimed_lens_time(*g_.bokeh, *s.aim, s.lens, s.time);
+      CameraRay r = ray_through(s.film, a.p, a.time, g_.bokeh->efficiency() * float(a.weight));
+      r.lens_time_weight = float(a.weight);
+      return r;
+    }
+    BokehSample b = g_.bokeh->sample(s.lens);
+    return ray_through(s.film, b.p, s.time, b.weight);
+  }
+
+  // The ray from film point `film` through unit-disc lens point `lens` at normalised time `time`.
+  CameraRay ray_through(Vec2 film, Vec2 lens, float time, float weight) const {
+    const double t = (double(time) - 0.5) * T_;
     const float D = float(diopters_at(t));
     float k = float(k_ref_), weight_scale = 1;
     if (physical_) {
@@ -110,13 +130,40 @@ class SweptThinLens final : public Camera {
       k = float(k_ref_ * v_ref_ / v);
       weight_scale = float(sqr(v_ref_ / v));
     }
-    Vec3 d = g_.film_direction(s.film, k);
-    BokehSample b = g_.bokeh->sample(s.lens);
-    Vec3 o{b.p.x * g_.aperture_radius, -b.p.y * g_.aperture_radius, 0};
+    Vec3 d = g_.film_direction(film, k);
+    Vec3 o{lens.x * g_.aperture_radius, -lens.y * g_.aperture_radius, 0};
     Vec3 dir = d - o * D;
-    Ray r{c2w_.point(o), normalize(c2w_.vector(dir)), std::numeric_limits<float>::infinity(), s.time};
-    return CameraRay{r, b.weight * weight_scale};
+    Ray r{c2w_.point(o), normalize(c2w_.vector(dir)), std::numeric_limits<float>::infinity(), time};
+    return CameraRay{r, weight * weight_scale};
   }
+
+  // Lens point p lands (generate_ray's geometry, reference magnification) at raster offset
+  // g(τ)·p from the pinhole image, g(τ) = (R/k)·(1/z − D(t(τ))): linear in τ for the
+  // diopter-linear sweep, nearly so for the sensor-linear one (whose chord is used). A point
+  // moving at m raster px/s is at the ray's raster position minus m·T·(τ − ½), so the ray meets
+  // the object at offset − m·T·(τ − ½) = a·(τ − τ_s)·(p + μ) + const for a = g(1) − g(0),
+  // τ_s = −g(0)/a and μ = −m·T/a.
+  std::optional<LensTimeAim> aim(Vec3 p_world, Vec3 v_world) const override {
+    if (!aimed_ || !g_.bokeh->has_chord()) return std::nullopt;
+    const std::optional<PointDictionary> pd = point_dictionary(p_world, v_world);
+    if (!pd || !pd->in_front) return std::nullopt;
+    const double z = w2c_.point(p_world).z, scale = g_.aperture_radius / k_ref_;
+    const double g0 = scale * (1 / z - diopters_at(-T_ / 2)), g1 = scale * (1 / z - diopters_at(T_ / 2));
+    const double a = g1 - g0;
+    if (!(std::abs(a) > 1e-9 * std::max(1.0, std::abs(g0)))) return std::nullopt;
+    LensTimeAim aim;
+    aim.tau_s = -g0 / a;
+    aim.mu = {float(-pd->m[0] * T_ / a), float(-pd->m[1] * T_ / a)};
+    if (!std::isfinite(aim.tau_s) || !std::isfinite(aim.mu.x) || !std::isfinite(aim.mu.y)) return std::nullopt;
+    // Where q fits the point's image badly (a point in focus near an end of the exposure moving
+    // at just under half the bowl's motion range: E[weight²] up to 2.4), the weights cost more
+    // than the stratification gains. Measured on the textured plane (96² crop, 256 spp), MSE of
+    // aimed over plain sampling: 0.39 at E = 1.00 (static), 0.56 at 1.05 (s = 0, |μ| = 0.6), 2.1
+    // at 2.4 (s = S/2, |μ| = 0.99).
+    if (aimed_weight_second_moment(*g_.bokeh, aim) > kMaxWeightMoment) return std::nullopt;
+    return aim;
+  }
+  bool aims_samples() const override { return aimed_ && g_.bokeh->has_chord(); }
 
   float exposure() const override { return T_; }
   const Affine& world_to_camera() const override { return w2c_; }
@@ -137,6 +184,7 @@ class SweptThinLens final : public Camera {
               {"bokeh_efficiency", g_.bokeh->efficiency()},
               {"camera_to_world", c2w_.m}};
     if (sweeping_) {
+      j["aimed_sampling"] = aimed_;
       j["focus_near"] = 1 / diopters_at(T_ / 2);
       j["focus_far"] = diopters_at(-T_ / 2) > 0 ? 1 / diopters_at(-T_ / 2) : INFINITY;
     }
@@ -205,6 +253,7 @@ class SweptThinLens final : public Camera {
   float T_ = 1;
   SweepLaw law_ = SweepLaw::DiopterLinear;
   bool physical_ = false;
+  bool aimed_ = false;
   double d_c_ = 1, delta_ = 0, v_ref_ = 0, k_ref_ = 0, v_near_ = 0, v_far_ = 0;
 };
 

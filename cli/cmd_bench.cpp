@@ -1,4 +1,4 @@
-// `sweep bench [NAME ...] [--threads K] [--quick] [--filter NAME] [--json]`: runs registered benchmarks.
+// `sweep bench [NAME ...] [--threads K] [--quick] [--filter NAME] [--cases LIST] [--json]`: runs registered benchmarks.
 #include <iostream>
 
 #include "bench/bench.h"
@@ -23,6 +23,9 @@ CommandRegistration reg("bench", "Run benchmarks (speed ratios measured in one r
                  "bench render: pixel filter to time against the box filter (tent, gaussian, gaussian_pbrt, mitchell, "
                  "lanczos; default all)")
       ->check(CLI::IsMember(std::vector<std::string>{"all", "box", "tent", "gaussian", "gaussian_pbrt", "mitchell", "lanczos"}));
+  app.add_option("--cases", o->bench.cases,
+                 "bench convergence: camera cases to run, comma-separated (bowl, disc, bowl_unaimed, disc_unaimed, "
+                 "thin_lens; default all)");
   app.add_flag("--list", o->list, "List the benchmarks and exit");
   return [o]() {
     auto& list = bench_list();

@@ -21,6 +21,22 @@ namespace {
 
 constexpr int kTile = 16;
 
+// What pixel (x, y) is aimed at (renderer/base/camera.h, LensTimeAim): the point its central ray
+// (pixel centre, the lens sample (½, ½), mid-exposure) hits, with that point's velocity. A pure
+// function of the pixel, so the render stays the same for any thread count; one ray a pixel.
+std::optional<LensTimeAim> pixel_aim(const Scene& scene, int x, int y, TraceStats& stats) {
+  const auto cr = scene.camera->generate_ray(CameraSample{{x + 0.5f, y + 0.5f}, {0.5f, 0.5f}, 0.5f});
+  if (!cr) return std::nullopt;
+  SurfaceHit hit;
+  ++stats.rays;
+  if (!scene.accel.intersect(cr->ray, hit)) return std::nullopt;
+  const SceneObject& obj = scene.object(hit.object);
+  Vec3 v{0, 0, 0};
+  if (obj.instanced && !obj.motion.is_static())
+    v = obj.motion.velocity(obj.motion.at(0.5f).inverse().point(hit.p), scene.camera->exposure());
+  return scene.camera->aim(hit.p, v);
+}
+
 }  // namespace
 
 RenderResult render(const Scene& scene, const RenderOptions& opts) {
@@ -71,6 +87,7 @@ RenderResult render(const Scene& scene, const RenderOptions& opts) {
     }
   } monitor_guard{finished, monitor};
 
+  const bool aims = scene.camera->aims_samples();
   const Sampler sampler_prototype(res.spp, res.seed);  // its permutation table is shared by the copies
   // More threads than cores is the caller's choice (--threads 64): TBB would otherwise cap the
   // arena at the core count and print a three-line warning to stderr, even under --quiet.
@@ -92,18 +109,23 @@ RenderResult render(const Scene& scene, const RenderOptions& opts) {
           if (opts.cancel && opts.cancel->load(std::memory_order_relaxed)) return;
           for (int x = x0; x < std::min(x0 + kTile, film.width); ++x) {
             acc->reset();
+            const std::optional<LensTimeAim> aim = aims ? pixel_aim(scene, x, y, local) : std::nullopt;
             for (int s = 0; s < res.spp; ++s) {
               sampler.start_pixel_sample(x, y, s);
-              CameraDimensions u = sampler.camera_dimensions();
+              CameraDimensions u = sampler.camera_dimensions(aim.has_value());
               SampledWavelengths w = SampledWavelengths::sample_visible(u.wavelength);
               // The offset is importance-sampled from the filter and carries its weight f/p
               // (renderer/pixel_filter.h); the pixel is the weighted mean of its samples.
               const FilterSample fs = film.filter.sample(u.film);
-              CameraSample cs{{x + 0.5f + fs.offset.x, y + 0.5f + fs.offset.y}, u.lens, u.time};
+              CameraSample cs{{x + 0.5f + fs.offset.x, y + 0.5f + fs.offset.y}, u.lens, u.time, aim ? &*aim : nullptr};
               auto cr = scene.camera->generate_ray(cs);
               ++local.camera_rays;
               if (!cr) {
                 acc->add_dropped(fs.weight);
+                continue;
+              }
+              if (cr->weight == 0) {  // e.g. an aimed sample's image point that no lens-time point reaches
+                acc->add_dropped(fs.weight, fs.weight * cr->lens_time_weight);
                 continue;
               }
               std::fill(aov.begin(), aov.end(), 0.f);
@@ -115,7 +137,7 @@ RenderResult render(const Scene& scene, const RenderOptions& opts) {
                 continue;
               }
               acc->add(L, w, fs.weight);
-              acc->add_aov(aov, fs.weight);
+              acc->add_aov(aov, fs.weight * cr->lens_time_weight);
             }
             // Non-finite samples are dropped but their weight still counts in the mean, so they
             // bias towards 0 rather than brightening the pixel; their number is reported.

@@ -172,7 +172,7 @@ Vec2 Sampler::get_2d() {
 // measured 5 at 4096 points). Measured on the unlit textured plane (96² crop, 1024 spp, before
 // the wavelength rotation below): four other orders gave −2 % to +8 % noise, padding the
 // wavelength +11 %, padding every camera dimension (the old sampler's scheme) +104 %.
-CameraDimensions Sampler::camera_dimensions() {
+CameraDimensions Sampler::camera_dimensions(bool aimed) {
   // One index permutation (table row 1) for the whole set, so the pixel's points stay a net; the
   // set as a whole is paired with the padded dimensions at random, like any padded pair.
   dim_ = 1;
@@ -188,12 +188,18 @@ CameraDimensions Sampler::camera_dimensions() {
   // leading (best stratified) bits and the hero's quarter its last two (fully scrambled, so still
   // uniform and independent): the spectral weight, which multiplies everything, is then
   // stratified over one period instead of four (5 % less noise on the textured plane at 1024 spp).
-  const uint32_t wl = dim(5, 0);
+  // An aimed sample (camera/lens_time_aim.h) spends its time coordinate along a line whose image
+  // barely changes: it takes the last Sobol' dimension and the wavelength takes dimension 2, so
+  // lens × wavelength is the (1, m, 3)-net. Measured on the textured plane (96² crop, bowl,
+  // 1024 spp): noise 1.32e-3 → 1.06e-3, blue 1.91e-3 → 1.34e-3; the two other orders of the
+  // pixel filter, wavelength and line tried were within 1 % of this one.
+  const int wl_dim = aimed ? 2 : 5, t_dim = aimed ? 5 : 2;
+  const uint32_t wl = dim(wl_dim, 0);
   CameraDimensions c;
   c.wavelength = to_unit_float(wl >> 2 | wl << 30);
   c.film = {to_unit_float(dim(3, 1)), to_unit_float(dim(4, 2))};
   c.lens = {to_unit_float(dim(0, 3)), to_unit_float(dim(1, 4))};
-  c.time = to_unit_float(dim(2, 5));
+  c.time = to_unit_float(dim(t_dim, 5));
   dim_ = 6;  // the dimensions 1..6 that the camera's get_1d/get_2d draws used to take
   return c;
 }

@@ -11,7 +11,8 @@
 // camera_dimensions() draws them jointly from Sobol' dimensions 0..5 under one index permutation,
 // each dimension Owen-scrambled with its own per-pixel seed, so a pixel's points stay a (t, m, 6)-net
 // and the camera integral (pixel × lens × time) converges faster than plain Monte Carlo; padded
-// 2D pairs would stratify lens and time only separately (issue #17, README "Convergence").
+// 2D pairs would stratify lens and time only separately (issue #17, README "Convergence"). For an
+// aimed pixel (CameraSample::aim) the time and wavelength swap Sobol' dimensions (sampler.cpp).
 // A sample's values are a pure function of (pixel, sample index, dimension, seed, spp): the image
 // does not depend on how pixels are shared out among threads, and no state crosses pixels.
 #pragma once
@@ -52,7 +53,8 @@ class Sampler {
     dim_ = 0;
   }
   // The first draw of a sample (it takes the dimensions 1..6 that get_1d/get_2d would have).
-  CameraDimensions camera_dimensions();
+  // `aimed`: the camera aims this pixel's lens and time samples (the layout then differs).
+  CameraDimensions camera_dimensions(bool aimed = false);
   float get_1d();
   Vec2 get_2d();
   int samples_per_pixel() const { return int(spp_); }

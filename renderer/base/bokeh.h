@@ -38,6 +38,15 @@ class Bokeh {
   virtual double radial_cdf(double r) const { return 0; }
   // Parameters as JSON, for headers and `sweep info`.
   virtual json describe() const { return {{"type", name()}}; }
+  // Optionally, for radially symmetric bokehs (declared last, after what older plugins were built
+  // with): the density integrated along a chord, which lets the focus sweep sample lens and time
+  // together along the lines that image to one point (camera/lens_time_aim.h). For the line at distance d (0 <= d < 1) from the centre, with x the
+  // coordinate along it from the foot of the perpendicular, chord_integral(d, x) = ∫_0^x density
+  // (odd in x, constant beyond the rim at |x| = √(1 − d²)); chord_inverse(d, v) is its inverse for
+  // |v| up to the half-chord's mass. A bokeh without them is sampled as before.
+  virtual bool has_chord() const { return false; }
+  virtual double chord_integral(double d, double x) const { return 0; }
+  virtual double chord_inverse(double d, double v) const { return 0; }
 };
 
 using BokehRegistry = Registry<Bokeh, Params&>;

@@ -15,15 +15,32 @@
 
 namespace sweep {
 
+// A per-pixel re-parametrisation of the lens and time samples (issue #17, camera/lens_time_aim.h).
+// A swept lens images a point of slope s moving at m pixels/s through lens point p (unit disc) at
+// normalised time τ at its own raster offset a·(τ − τ_s)·(p + μ) + const (the ray's offset minus
+// the point's motion since mid-exposure): the offset depends on (p, τ) only
+// through w = (τ − τ_s)·(p + μ). An aimed sample draws w from the first two lens-and-time
+// uniforms and (p, τ) along the line of that w from the third, with the weight that keeps the
+// estimate unbiased, so the point's image is stratified in two dimensions instead of three. The
+// aim comes from what the pixel's central ray hits; a wrong aim costs variance, never bias.
+struct LensTimeAim {
+  double tau_s = 0.5;  // when the aimed point is in focus (normalised time; may lie outside [0,1))
+  Vec2 mu{0, 0};       // its image motion over the exposure in units of the sweep's blur, a·μ = −m·T
+};
+
 struct CameraSample {
   Vec2 film;    // raster position
   Vec2 lens;    // uniform in [0,1)²; the bokeh maps it onto the aperture
   float time;   // uniform in [0,1)
+  const LensTimeAim* aim = nullptr;  // lens and time drawn jointly for this aim (cameras that offer aim())
 };
 
 struct CameraRay {
   Ray ray;
-  float weight = 1;  // throughput of the lens (the bokeh's transmittance)
+  float weight = 1;  // throughput of the lens (the bokeh's transmittance), lens_time_weight included
+  // The part of `weight` that corrects an aimed sample's lens-time density (CameraSample::aim):
+  // 1 otherwise. AOVs carry it too (PixelAccumulator::add_aov), so they stay unbiased.
+  float lens_time_weight = 1;
 };
 
 struct FilmGeometry {
@@ -76,6 +93,12 @@ class Camera {
     Vec3 position, velocity;
   };
   virtual std::optional<Placement> place(double s, Vec2 m, Vec2 raster) const { return std::nullopt; }
+  // The aim (above) for a point at world position `p` at the exposure centre moving at `v`
+  // (units/s); nullopt where the camera does not aim its samples (no sweep, a bokeh without
+  // chord integrals, the point behind the camera). generate_ray() then ignores CameraSample::aim.
+  virtual std::optional<LensTimeAim> aim(Vec3 p, Vec3 v) const { return std::nullopt; }
+  // Whether aim() can ever return an aim: the render traces each pixel's central ray only then.
+  virtual bool aims_samples() const { return false; }
 };
 
 // The dictionary as JSON (sweep info, EXR headers): {"A", "w", "S", "T", "M_disc", "M_bowl"}.

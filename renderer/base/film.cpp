@@ -26,7 +26,7 @@ bool Film::write_rgb(int x, int y, const PixelAccumulator& acc, Image& image) co
 }
 
 void Film::write_aovs(int x, int y, const PixelAccumulator& acc, int first, Image& image) {
-  const double inv = acc.inv_weight_sum();
+  const double inv = acc.inv_aov_weight_sum();
   const auto& sum = acc.aov_sum();
   for (size_t k = 0; k < sum.size(); ++k) image.at(x, y, first + int(k)) = float(sum[k] * inv);
 }

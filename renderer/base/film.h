@@ -67,7 +67,7 @@ class PixelAccumulator {
   // Starts a new pixel.
   void reset() {
     xyz.reset();
-    weight_sum_ = 0;
+    weight_sum_ = aov_weight_sum_ = 0;
     std::fill(aov_sum_.begin(), aov_sum_.end(), 0.0);
     if (spectral_) reset_spectrum();
   }
@@ -81,11 +81,20 @@ class PixelAccumulator {
     xyz.add(L, w, weight);
     if (spectral_) add_spectrum(L, w, weight);
   }
-  // A sample the render loop drops: its weight counts, its radiance is 0.
-  void add_dropped(float weight) { weight_sum_ += weight; }
+  // A sample the render loop drops: its weight counts, its radiance is 0 (and its AOVs, with
+  // `aov_weight`: 0 for an aimed sample of lens-time weight 0, which is no sample at all there).
+  void add_dropped(float weight) { add_dropped(weight, weight); }
+  void add_dropped(float weight, float aov_weight) {
+    weight_sum_ += weight;
+    aov_weight_sum_ += aov_weight;
+  }
   // The integrator's AOV values of the same sample (non-finite values count as 0), after add().
+  // `weight`: the filter weight times the camera's lens-time weight (CameraRay::lens_time_weight).
+  // AOVs are normalised by the sum of these weights, so an AOV that is constant over the pixel
+  // (an object label, a depth) stays exactly that constant under weighted lens-time samples.
   void add_aov(std::span<const float> aov, float weight) {
     const double wd = weight;
+    aov_weight_sum_ += wd;
     for (size_t k = 0; k < aov_sum_.size(); ++k) aov_sum_[k] += wd * (std::isfinite(aov[k]) ? aov[k] : 0.f);
   }
   int spp() const { return spp_; }
@@ -93,6 +102,7 @@ class PixelAccumulator {
   // What the sums are multiplied by to give the pixel: 1 / Σ weights, 0 when that is 0.
   double inv_weight_sum() const { return weight_sum_ != 0 ? 1.0 / weight_sum_ : 0.0; }
   const std::vector<double>& aov_sum() const { return aov_sum_; }
+  double inv_aov_weight_sum() const { return aov_weight_sum_ != 0 ? 1.0 / aov_weight_sum_ : 0.0; }
   XyzSum xyz;  // every film writes R, G, B from it
 
  protected:
@@ -101,7 +111,7 @@ class PixelAccumulator {
 
  private:
   int spp_;
-  double weight_sum_ = 0;
+  double weight_sum_ = 0, aov_weight_sum_ = 0;
   bool spectral_;
   std::vector<double> aov_sum_;
 };
