@@ -164,6 +164,7 @@ class SweptThinLens final : public Camera {
     return aim;
   }
   bool aims_samples() const override { return aimed_ && g_.bokeh->has_chord(); }
+  std::optional<CameraRay> central_ray(Vec2 film, float time) const override { return ray_through(film, {0, 0}, time, 1); }
 
   float exposure() const override { return T_; }
   const Affine& world_to_camera() const override { return w2c_; }

@@ -8,7 +8,7 @@
 namespace sweep {
 
 double inverse_arccos_radial_cdf(double v) {
-  // G is increasing (G' = arccos x >= 0) and convex near 1; Newton from below, safeguarded by a
+  // G is increasing (G' = arccos x >= 0) and concave (G'' = −1/√(1 − x²)); Newton from below, safeguarded by a
   // bracket, converges in a few steps to double precision.
   v = std::clamp(v, 0.0, 1.0);
   double lo = 0, hi = 1, x = std::min(1.0, v * 2 / kPiD);
@@ -129,9 +129,9 @@ AimedLensTime sample_aimed_lens_time(const Bokeh& bokeh, const LensTimeAim& aim,
 }
 
 double aimed_weight_second_moment(const Bokeh& bokeh, const LensTimeAim& aim) {
-  thread_local const Bokeh* last_bokeh = nullptr;
+  thread_local uint64_t last_bokeh = 0;  // Bokeh::instance_id(): an address could be reused
   thread_local double last_tau = 0, last_mu_x = 0, last_mu_y = 0, last_moment = 0;
-  if (last_bokeh == &bokeh && last_tau == aim.tau_s && last_mu_x == aim.mu.x && last_mu_y == aim.mu.y) return last_moment;
+  if (last_bokeh == bokeh.instance_id() && last_tau == aim.tau_s && last_mu_x == aim.mu.x && last_mu_y == aim.mu.y) return last_moment;
   constexpr int n = 256;
   double sum = 0;
   for (uint32_t i = 0; i < n; ++i) {
@@ -140,7 +140,7 @@ double aimed_weight_second_moment(const Bokeh& bokeh, const LensTimeAim& aim) {
     const double w = sample_aimed_lens_time(bokeh, aim, u, 0.5f).weight;
     sum += w * w;
   }
-  last_bokeh = &bokeh, last_tau = aim.tau_s, last_mu_x = aim.mu.x, last_mu_y = aim.mu.y, last_moment = sum / n;
+  last_bokeh = bokeh.instance_id(), last_tau = aim.tau_s, last_mu_x = aim.mu.x, last_mu_y = aim.mu.y, last_moment = sum / n;
   return last_moment;
 }
 

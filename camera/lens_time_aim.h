@@ -39,8 +39,8 @@ AimedLensTime sample_aimed_lens_time(const Bokeh& bokeh, const LensTimeAim& aim,
 
 // E[weight²] of the aim's samples (1 when q is the exact marginal of w): the factor by which the
 // weights alone raise the variance. From a 256-point (0, 2)-net of the image uniforms (the weight
-// does not depend on the line's uniform); the last aim asked for on each thread is remembered, as
-// the pixels of one surface share theirs.
+// does not depend on the line's uniform); the last (bokeh, aim) asked for on each thread is
+// remembered, as the pixels of one surface share their aim.
 double aimed_weight_second_moment(const Bokeh& bokeh, const LensTimeAim& aim);
 
 // The inverse of G(x) = x·arccos(x) − √(1 − x²) + 1, the radial CDF of q in units of R (for tests).

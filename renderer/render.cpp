@@ -22,10 +22,10 @@ namespace {
 constexpr int kTile = 16;
 
 // What pixel (x, y) is aimed at (renderer/base/camera.h, LensTimeAim): the point its central ray
-// (pixel centre, the lens sample (½, ½), mid-exposure) hits, with that point's velocity. A pure
+// (pixel centre, lens centre, mid-exposure) hits, with that point's velocity. A pure
 // function of the pixel, so the render stays the same for any thread count; one ray a pixel.
 std::optional<LensTimeAim> pixel_aim(const Scene& scene, int x, int y, TraceStats& stats) {
-  const auto cr = scene.camera->generate_ray(CameraSample{{x + 0.5f, y + 0.5f}, {0.5f, 0.5f}, 0.5f});
+  const auto cr = scene.camera->central_ray({x + 0.5f, y + 0.5f}, 0.5f);
   if (!cr) return std::nullopt;
   SurfaceHit hit;
   ++stats.rays;
@@ -124,8 +124,8 @@ RenderResult render(const Scene& scene, const RenderOptions& opts) {
                 acc->add_dropped(fs.weight);
                 continue;
               }
-              if (cr->weight == 0) {  // e.g. an aimed sample's image point that no lens-time point reaches
-                acc->add_dropped(fs.weight, fs.weight * cr->lens_time_weight);
+              if (cr->lens_time_weight == 0) {  // an aimed sample's image point that no lens-time point reaches
+                acc->add_dropped(fs.weight, 0);
                 continue;
               }
               std::fill(aov.begin(), aov.end(), 0.f);
@@ -133,7 +133,7 @@ RenderResult render(const Scene& scene, const RenderOptions& opts) {
               L *= cr->weight;
               if (!L.is_finite()) {
                 ++local_nonfinite;
-                acc->add_dropped(fs.weight);
+                acc->add_dropped(fs.weight, fs.weight * cr->lens_time_weight);
                 continue;
               }
               acc->add(L, w, fs.weight);

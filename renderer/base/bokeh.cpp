@@ -1,5 +1,6 @@
 #include "renderer/base/bokeh.h"
 
+#include <atomic>
 #include <map>
 
 #include "renderer/plugin.h"
@@ -18,6 +19,11 @@ std::map<std::string, Spelling>& spellings() {
 }
 
 }  // namespace
+
+uint64_t Bokeh::next_instance_id() {
+  static std::atomic<uint64_t> next{1};
+  return next.fetch_add(1, std::memory_order_relaxed);
+}
 
 BokehSpelling::BokehSpelling(const std::string& type, const std::string& key, SpellingValue kind) {
   // Like a registration, a spelling never replaces another (a plugin must not change what

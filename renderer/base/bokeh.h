@@ -8,6 +8,7 @@
 // η = α − α²/4 for the clipped bowl). A sample carries that efficiency as its weight, so an
 // attenuating bokeh darkens the image exactly as the physical attenuator would.
 #pragma once
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -25,6 +26,9 @@ struct BokehSample {
 class Bokeh {
  public:
   virtual ~Bokeh() = default;
+  // Unique for the process's lifetime (never reused, unlike an address): a key for caches of
+  // per-bokeh results (camera/lens_time_aim.cpp).
+  uint64_t instance_id() const { return instance_id_; }
   virtual std::string name() const = 0;
   // Maps a uniform 2D sample to a point distributed with density(). Exact (inverse CDF) samplers.
   virtual BokehSample sample(Vec2 u) const = 0;
@@ -38,8 +42,7 @@ class Bokeh {
   virtual double radial_cdf(double r) const { return 0; }
   // Parameters as JSON, for headers and `sweep info`.
   virtual json describe() const { return {{"type", name()}}; }
-  // Optionally, for radially symmetric bokehs (declared last, after what older plugins were built
-  // with): the density integrated along a chord, which lets the focus sweep sample lens and time
+  // Optionally, for radially symmetric bokehs: the density integrated along a chord, which lets the focus sweep sample lens and time
   // together along the lines that image to one point (camera/lens_time_aim.h). For the line at distance d (0 <= d < 1) from the centre, with x the
   // coordinate along it from the foot of the perpendicular, chord_integral(d, x) = ∫_0^x density
   // (odd in x, constant beyond the rim at |x| = √(1 − d²)); chord_inverse(d, v) is its inverse for
@@ -47,6 +50,10 @@ class Bokeh {
   virtual bool has_chord() const { return false; }
   virtual double chord_integral(double d, double x) const { return 0; }
   virtual double chord_inverse(double d, double v) const { return 0; }
+
+ private:
+  static uint64_t next_instance_id();
+  const uint64_t instance_id_ = next_instance_id();
 };
 
 using BokehRegistry = Registry<Bokeh, Params&>;

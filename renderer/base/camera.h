@@ -39,7 +39,8 @@ struct CameraRay {
   Ray ray;
   float weight = 1;  // throughput of the lens (the bokeh's transmittance), lens_time_weight included
   // The part of `weight` that corrects an aimed sample's lens-time density (CameraSample::aim):
-  // 1 otherwise. AOVs carry it too (PixelAccumulator::add_aov), so they stay unbiased.
+  // 1 otherwise; 0 for an aimed sample that no lens-time point realises (not traced). AOVs carry
+  // it too and are normalised by its sum (PixelAccumulator::add_aov): a constant AOV stays exact.
   float lens_time_weight = 1;
 };
 
@@ -99,6 +100,9 @@ class Camera {
   virtual std::optional<LensTimeAim> aim(Vec3 p, Vec3 v) const { return std::nullopt; }
   // Whether aim() can ever return an aim: the render traces each pixel's central ray only then.
   virtual bool aims_samples() const { return false; }
+  // The ray from raster point `film` through the lens centre at normalised time `time`, whatever
+  // the bokeh's sampler maps (½, ½) to: what a pixel is aimed at (renderer/render.cpp).
+  virtual std::optional<CameraRay> central_ray(Vec2 film, float time) const { return generate_ray(CameraSample{film, {0.5f, 0.5f}, time}); }
 };
 
 // The dictionary as JSON (sweep info, EXR headers): {"A", "w", "S", "T", "M_disc", "M_bowl"}.

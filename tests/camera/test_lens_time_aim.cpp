@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <fstream>
+#include <cstring>
 #include <functional>
 
 #include "camera/lens_time_aim.h"
@@ -65,13 +66,17 @@ TEST_CASE("aimed samples of the textured plane image one object point per image 
 // the weighted mean of a test function equals its exact expectation. N = 2^17 independent
 // uniform triples; each check allows 5 standard errors of that weighted mean (estimated from the
 // same samples), so a real bias of a few per cent of a function's spread fails while chance
-// almost never does (10 functions × 20 cases at 5σ: a false alarm about once in 10^4 runs).
+// almost never does (10 functions × 40 cases at 5σ: a false alarm about once in 4000 seeds; the
+// seed is fixed, so the run is deterministic).
 TEST_CASE("aimed lens-time samples are unbiased for every aim and bokeh", "[camera][aim]") {
   struct Aim {
     double tau_s;
     Vec2 mu;
   };
-  const Aim aims[] = {{0.5, {0, 0}}, {0.5, {-0.6f, 0}}, {0.2, {0.3f, 0.4f}}, {1.3, {0, 0.5f}}, {-0.4, {1.5f, -0.2f}}};
+  // Every branch: the focus inside the exposure (c of both signs), at its ends (τ_s = 0, 1) and
+  // outside it (c of one sign); |μ| < 1, = 1 and > 1 (the angle confined to one or two cones).
+  const Aim aims[] = {{0.5, {0, 0}},       {0.5, {-0.6f, 0}},   {0.2, {0.3f, 0.4f}}, {1.3, {0, 0.5f}},     {-0.4, {1.5f, -0.2f}},
+                      {0.5, {1.2f, 0.3f}}, {1.0, {0, 1.0f}},    {1.3, {1.5f, 0}},    {0.0, {0.4f, 0}},     {1.0, {0.99f, 0}}};
   for (const char* spec : {"disc", "bowl", "clipped_bowl:0.5", "clipped_bowl:1.5"}) {
     auto bokeh = make_bokeh_from_spec(spec);
     REQUIRE(bokeh->has_chord());
@@ -147,4 +152,16 @@ TEST_CASE("aimed samples of a centred, motionless bowl sweep carry unit weight",
   INFO(off << " of " << n << " weights more than 1 % from 1; mean " << sum / n);
   CHECK(off < n / 100);
   CHECK(sum / n == Approx(1).epsilon(0.01));
+}
+
+TEST_CASE("an aimed render is bit-identical for any thread count", "[camera][aim]") {
+  // Each pixel's aim is a function of the pixel alone (its central ray), and the E[weight²]
+  // check a function of the aim, whichever thread computed it first.
+  json j = plane_scene();
+  j["film"]["resolution"] = {48, 48};
+  j["camera"]["sensor_width"] = 0.00048;
+  auto s = scene_from(j);
+  Image one = render_scene(*s, 8, 1, 7), two = render_scene(*s, 8, 2, 7);
+  REQUIRE(one.data.size() == two.data.size());
+  CHECK(std::memcmp(one.data.data(), two.data.data(), one.data.size() * sizeof(float)) == 0);
 }
