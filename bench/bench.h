@@ -14,7 +14,7 @@ struct BenchOptions {
   int threads = 0;       // 0: all cores
   bool quick = false;    // smaller problem sizes (used by the test suite to check benches run)
   std::string filter;    // bench render: the pixel filter(s) timed against the box ("" or "all": every one)
-  std::string cases;     // bench convergence: comma-separated camera cases ("": every one)
+  std::vector<std::string> cases;  // bench convergence: the camera cases to run (empty: every one)
 };
 
 struct BenchInfo {

@@ -55,13 +55,7 @@ json run(const BenchOptions& o) {
        {"camera.type=thin_lens", "camera.focus_near=null", "camera.focus_far=null", "camera.sweep=null",
         "camera.magnification=null", "camera.focus_distance=1", "camera.bokeh.type=disc", "objects[0].placement.s=0.5"}},
   };
-  std::vector<std::string> wanted;
-  for (size_t a = 0; a < o.cases.size();) {
-    size_t b = o.cases.find(',', a);
-    if (b == std::string::npos) b = o.cases.size();
-    wanted.push_back(o.cases.substr(a, b - a));
-    a = b + 1;
-  }
+  const std::vector<std::string>& wanted = o.cases;
   for (const std::string& w : wanted)
     if (std::none_of(cases.begin(), cases.end(), [&](const CameraCase& c) { return w == c.name; }))
       throw InputError("--cases: unknown case \"" + w + "\" (bowl, disc, bowl_unaimed, disc_unaimed, thin_lens)");

@@ -147,8 +147,8 @@ class SweptThinLens final : public Camera {
     if (!aimed_ || !g_.bokeh->has_chord()) return std::nullopt;
     const std::optional<PointDictionary> pd = point_dictionary(p_world, v_world);
     if (!pd || !pd->in_front) return std::nullopt;
-    const double z = w2c_.point(p_world).z, scale = g_.aperture_radius / k_ref_;
-    const double g0 = scale * (1 / z - diopters_at(-T_ / 2)), g1 = scale * (1 / z - diopters_at(T_ / 2));
+    const double inv_z = pd->s + d_c_, scale = g_.aperture_radius / k_ref_;  // s = 1/z − D_c
+    const double g0 = scale * (inv_z - diopters_at(-T_ / 2)), g1 = scale * (inv_z - diopters_at(T_ / 2));
     const double a = g1 - g0;
     if (!(std::abs(a) > 1e-9 * std::max(1.0, std::abs(g0)))) return std::nullopt;
     LensTimeAim aim;

@@ -6,7 +6,9 @@
 #include "renderer/sampling.h"
 
 namespace sweep {
+namespace {
 
+// The inverse of G(x) = x·arccos(x) − √(1 − x²) + 1, the radial CDF of q in units of R.
 double inverse_arccos_radial_cdf(double v) {
   // G is increasing (G' = arccos x >= 0) and concave (G'' = −1/√(1 − x²)); Newton from below, safeguarded by a
   // bracket, converges in a few steps to double precision.
@@ -23,8 +25,6 @@ double inverse_arccos_radial_cdf(double v) {
   }
   return x;
 }
-
-namespace {
 
 // q's radius in units of R, as a piecewise-linear inverse CDF through kKnots + 1 exact points of
 // G⁻¹: cheap (no Newton steps in the sample loop), and exact, because the weight uses the density

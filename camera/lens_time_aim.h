@@ -43,7 +43,4 @@ AimedLensTime sample_aimed_lens_time(const Bokeh& bokeh, const LensTimeAim& aim,
 // remembered, as the pixels of one surface share their aim.
 double aimed_weight_second_moment(const Bokeh& bokeh, const LensTimeAim& aim);
 
-// The inverse of G(x) = x·arccos(x) − √(1 − x²) + 1, the radial CDF of q in units of R (for tests).
-double inverse_arccos_radial_cdf(double v);
-
 }  // namespace sweep

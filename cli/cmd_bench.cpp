@@ -25,7 +25,8 @@ CommandRegistration reg("bench", "Run benchmarks (speed ratios measured in one r
       ->check(CLI::IsMember(std::vector<std::string>{"all", "box", "tent", "gaussian", "gaussian_pbrt", "mitchell", "lanczos"}));
   app.add_option("--cases", o->bench.cases,
                  "bench convergence: camera cases to run, comma-separated (bowl, disc, bowl_unaimed, disc_unaimed, "
-                 "thin_lens; default all)");
+                 "thin_lens; default all)")
+      ->delimiter(',');
   app.add_flag("--list", o->list, "List the benchmarks and exit");
   return [o]() {
     auto& list = bench_list();
