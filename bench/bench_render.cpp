@@ -167,12 +167,13 @@ json run(const BenchOptions& o) {
   ro_motion.threads = threads;  // the scene's own spp
   Best one, all, pbrt_scene, pbrt_scene_box;
   std::vector<Best> filtered(filters.size());
-  double bare = std::numeric_limits<double>::infinity();
+  double bare = std::numeric_limits<double>::infinity(), bare_one = bare;
   const int rounds = o.quick ? 1 : 5;
   for (int i = 0; i < rounds; ++i) {
     one.keep(render(*scene, ro));
     all.keep(render(*scene, ro_all));
     bare = std::min(bare, bare_embree_seconds(*scene, all.r->stats.rays + all.r->stats.shadow_rays, threads));
+    bare_one = std::min(bare_one, bare_embree_seconds(*scene, one.r->stats.rays + one.r->stats.shadow_rays, 1));
     for (size_t f = 0; f < filters.size(); ++f) filtered[f].keep(render(*filter_scenes[f], ro_all));
     pbrt_scene.keep(render(*motion, ro_motion));
     pbrt_scene_box.keep(render(*motion_box, ro_motion));
@@ -195,6 +196,9 @@ json run(const BenchOptions& o) {
   j["bare_embree_rays_per_second"] = double(pt_rays) / bare;
   j["path_tracer_over_embree_ray_rate"] = bare / all.r->seconds;
   j["speedup_1_to_" + std::to_string(threads) + "_threads"] = one.r->seconds / all.r->seconds;
+  // Bare Embree's own speed-up on the same host: what the path tracer's could at best be.
+  j["bare_embree_speedup_1_to_" + std::to_string(threads) + "_threads"] = bare_one / bare;
+  j["path_tracer_over_embree_ray_rate_one_thread"] = bare_one / one.r->seconds;
   // Each filter on the same scene: samples per CPU-second, and its CPU time per sample over the
   // box filter's (1.0 = as cheap as the box; the target is ≤ 1.05).
   // Also each filter's own sampling time per call, and that time over the box scene's CPU time per

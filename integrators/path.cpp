@@ -140,12 +140,15 @@ class PathIntegrator final : public Integrator {
           }
         }
       } else {
-        if (scene.lights.size() > 1) sampler.get_1d();
-        sampler.get_2d();  // keep the dimension layout the same on every vertex
+        sampler.skip(scene.lights.size() > 1 ? 3 : 2);  // keep the dimension layout the same on every vertex
       }
 
       // Continue the path by BSDF sampling.
-      float uc = sampler.get_1d();
+      float uc = 0.5f;
+      if (mat.uses_lobe_choice())
+        uc = sampler.get_1d();
+      else
+        sampler.skip(1);
       Vec2 ub = sampler.get_2d();
       auto bs = mat.sample(tc, wo, uc, ub, w);
       if (!bs || bs->pdf == 0 || bs->f.is_black()) break;

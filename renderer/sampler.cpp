@@ -142,28 +142,43 @@ Sampler::Sampler(int spp, uint64_t seed) : spp_(uint32_t(spp)), pow2_((spp_ & (s
     uint32_t p = uint32_t(hash_combine(seed_, 0x51ed270b0000ULL + d));
     for (uint32_t i = 0; i < spp_; ++i) (*t)[size_t(d) * spp_ + i] = uint16_t(permutation_element_pow2(i, spp_ - 1, p));
   }
+  table_data_ = t->data();
   table_ = std::move(t);
 }
 
 uint32_t Sampler::shuffle(uint32_t seed) const {
-  if (dim_ < table_rows_) return (*table_)[size_t(dim_) * spp_ + ((index_ ^ seed) & (spp_ - 1))];
+  if (dim_ < table_rows_) return table_data_[size_t(dim_) * spp_ + ((index_ ^ seed) & (spp_ - 1))];
   return pow2_ ? permutation_element_pow2(index_, spp_ - 1, seed) : permutation_element(index_, spp_, seed);
 }
 
+const Sampler::DimSeeds& Sampler::seeds(uint32_t dim) {
+  auto dim_seeds = [](uint64_t pixel_hash, uint32_t d) -> DimSeeds {
+    // One mix per dimension: pixel_hash is already a full hash of (pixel, seed).
+    uint64_t h = mix_bits(pixel_hash ^ (uint64_t(d) * 0x9e3779b97f4a7c15ULL));
+    return {uint32_t(h), uint32_t(h >> 32), uint32_t(mix_bits(h))};
+  };
+  if (dim >= kSeedDims) {  // deep paths: not kept (seeds_[0], never a draw's, is the scratch slot)
+    seeds_[0] = dim_seeds(pixel_hash_, dim);
+    return seeds_[0];
+  }
+  if (!(seeds_valid_ >> dim & 1)) {
+    seeds_[dim] = dim_seeds(pixel_hash_, dim);
+    seeds_valid_ |= uint64_t(1) << dim;
+  }
+  return seeds_[dim];
+}
+
 float Sampler::get_1d() {
-  // One mix per dimension: pixel_hash_ is already a full hash of (pixel, seed).
-  uint64_t h = mix_bits(pixel_hash_ ^ (uint64_t(++dim_) * 0x9e3779b97f4a7c15ULL));
-  uint32_t idx = shuffle(uint32_t(h));
-  return to_unit_float(scrambled_dim0(idx, uint32_t(h >> 32)));
+  const DimSeeds& s = seeds(++dim_);
+  uint32_t idx = shuffle(s.shuffle);
+  return to_unit_float(scrambled_dim0(idx, s.scramble0));
 }
 
 Vec2 Sampler::get_2d() {
   dim_ += 2;
-  uint64_t h = mix_bits(pixel_hash_ ^ (uint64_t(dim_) * 0x9e3779b97f4a7c15ULL));
-  uint32_t idx = shuffle(uint32_t(h));
-  uint64_t h2 = mix_bits(h);
-  return {to_unit_float(scrambled_dim0(idx, uint32_t(h >> 32))),
-          to_unit_float(scrambled_dim1(idx, uint32_t(h2)))};
+  const DimSeeds& s = seeds(dim_);
+  uint32_t idx = shuffle(s.shuffle);
+  return {to_unit_float(scrambled_dim0(idx, s.scramble0)), to_unit_float(scrambled_dim1(idx, s.scramble1))};
 }
 
 // Which Sobol' dimension feeds which camera dimension. The lens pair takes (0, 1), a
@@ -176,13 +191,15 @@ CameraDimensions Sampler::camera_dimensions(bool aimed) {
   // One index permutation (table row 1) for the whole set, so the pixel's points stay a net; the
   // set as a whole is paired with the padded dimensions at random, like any padded pair.
   dim_ = 1;
-  const uint64_t h = mix_bits(pixel_hash_ ^ 0x9e3779b97f4a7c15ULL);
-  const uint32_t idx = shuffle(uint32_t(h));
-  auto dim = [&](int sobol_dim, int k) {
+  if (!camera_seeds_valid_) {
+    const uint64_t h = mix_bits(pixel_hash_ ^ 0x9e3779b97f4a7c15ULL);
+    camera_seeds_[0] = uint32_t(h);
     // Each dimension's own nested scramble, seeded per pixel: the net property survives it.
-    uint32_t seed = uint32_t(mix_bits(h ^ (uint64_t(k + 1) * 0xd1b54a32d192ed03ULL)) >> 32);
-    return reverse_bits(laine_karras(sobol_reversed(sobol_dim, idx), seed));
-  };
+    for (int k = 0; k < 6; ++k) camera_seeds_[k + 1] = uint32_t(mix_bits(h ^ (uint64_t(k + 1) * 0xd1b54a32d192ed03ULL)) >> 32);
+    camera_seeds_valid_ = true;
+  }
+  const uint32_t idx = shuffle(camera_seeds_[0]);
+  auto dim = [&](int sobol_dim, int k) { return reverse_bits(laine_karras(sobol_reversed(sobol_dim, idx), camera_seeds_[k + 1])); };
   // The four hero wavelengths sit at u + i/4 (mod 1), so their set depends on frac(4u) only and
   // the hero's quarter on ⌊4u⌋. Rotating the bits two places right hands the set the coordinate's
   // leading (best stratified) bits and the hero's quarter its last two (fully scrambled, so still

@@ -48,7 +48,14 @@ class Sampler {
   // the workers, which share the table.
   Sampler(int spp, uint64_t seed);
   void start_pixel_sample(int px, int py, int sample_index) {
-    pixel_hash_ = hash_combine(hash_combine(uint64_t(uint32_t(px)), uint64_t(uint32_t(py))), seed_);
+    if (!hashed_ || px != hashed_px_ || py != hashed_py_) {  // a pixel's samples come in a row: hash it once
+      pixel_hash_ = hash_combine(hash_combine(uint64_t(uint32_t(px)), uint64_t(uint32_t(py))), seed_);
+      hashed_ = true;
+      hashed_px_ = px;
+      hashed_py_ = py;
+      seeds_valid_ = 0;
+      camera_seeds_valid_ = false;
+    }
     index_ = uint32_t(sample_index) % spp_;  // once here, not in every dimension's shuffle
     dim_ = 0;
   }
@@ -57,18 +64,36 @@ class Sampler {
   CameraDimensions camera_dimensions(bool aimed = false);
   float get_1d();
   Vec2 get_2d();
+  // Passes over the next `n` dimensions without computing them (a draw nobody reads): the
+  // dimensions after them are the same as if they had been drawn.
+  void skip(int n) { dim_ += uint32_t(n); }
   int samples_per_pixel() const { return int(spp_); }
   uint64_t seed() const { return seed_; }
 
  private:
   uint32_t shuffle(uint32_t seed) const;
+  // A dimension's seeds (index permutation, first and second coordinate's scramble) are functions
+  // of the pixel and the dimension only: worked out at a pixel's first sample and kept for the
+  // rest, for the first kSeedDims dimensions and the camera's set.
+  struct DimSeeds {
+    uint32_t shuffle, scramble0, scramble1;
+  };
+  static constexpr uint32_t kSeedDims = 64;
+  const DimSeeds& seeds(uint32_t dim);
+  DimSeeds seeds_[kSeedDims];
+  uint64_t seeds_valid_ = 0;  // bit d: seeds_[d] holds this pixel's
+  uint32_t camera_seeds_[7];  // the camera set's permutation seed, then each dimension's scramble
+  bool camera_seeds_valid_ = false;
   uint32_t spp_;
   bool pow2_;  // spp a power of two: the index permutation needs no cycle walk
   uint64_t seed_;
   // table_rows_ dimensions × spp entries, row d the permutation of dimension d; empty unless pow2_.
   std::shared_ptr<const std::vector<uint16_t>> table_;
+  const uint16_t* table_data_ = nullptr;  // table_'s entries: one load on the hot path, not three
   uint32_t table_rows_ = 0;
   uint64_t pixel_hash_ = 0;
+  bool hashed_ = false;  // pixel_hash_ is that of (hashed_px_, hashed_py_)
+  int hashed_px_ = 0, hashed_py_ = 0;
   uint32_t index_ = 0, dim_ = 0;
 };
 

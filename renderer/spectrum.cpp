@@ -23,6 +23,22 @@ float table_lookup(const float* t, float lambda) {
   return (1 - a) * t[i] + a * t[i + 1];
 }
 
+// table_lookup at four wavelengths at once (AVX2 gathers). Emitters and the CMFs are looked up at
+// every path vertex and camera sample; the scalar form, one index computation and two dependent
+// loads per wavelength, cost ~90 instructions for the four. Same arithmetic as table_lookup.
+template <int n, int step>
+__m128 table_lookup4(const float* t, __m128 lambda) {
+  const __m128 f = _mm_mul_ps(_mm_sub_ps(lambda, _mm_set1_ps(kLambdaMin)), _mm_set1_ps(1.f / float(step)));
+  // NaN compares false: such a wavelength is outside, as in the scalar form.
+  const __m128 inside = _mm_and_ps(_mm_cmp_ps(f, _mm_setzero_ps(), _CMP_GE_OQ), _mm_cmp_ps(f, _mm_set1_ps(float(n - 1)), _CMP_LE_OQ));
+  const __m128 fc = _mm_and_ps(inside, f);  // 0 outside, so the gathers stay in the table
+  const __m128i i = _mm_min_epi32(_mm_cvttps_epi32(fc), _mm_set1_epi32(n - 2));
+  const __m128 a = _mm_sub_ps(fc, _mm_cvtepi32_ps(i));
+  const __m128 t0 = _mm_i32gather_ps(t, i, 4), t1 = _mm_i32gather_ps(t + 1, i, 4);
+  const __m128 v = _mm_add_ps(_mm_mul_ps(_mm_sub_ps(_mm_set1_ps(1.f), a), t0), _mm_mul_ps(a, t1));
+  return _mm_and_ps(inside, v);
+}
+
 // ∫ g(λ) ȳ(λ) dλ by the trapezoid rule on the 1 nm nodes of the CMF table.
 template <class G>
 double integrate_y(G&& g) {
@@ -80,12 +96,17 @@ class ProductSpectrum final : public Spectrum {
   SpectrumPtr a_, b_;
 };
 
-class TabulatedSpectrum final : public SpectrumAt<TabulatedSpectrum> {
+class TabulatedSpectrum final : public Spectrum {
  public:
   TabulatedSpectrum(const float* t, float scale) : t_(t), scale_(scale) {
     max_ = scale * *std::max_element(t, t + 95);
   }
   float value(float l) const override { return scale_ * table_lookup<95, 5>(t_, l); }  // a 5 nm table (D65)
+  SampledSpectrum sample(const SampledWavelengths& w) const override {
+    SampledSpectrum s;
+    _mm_storeu_ps(&s[0], _mm_mul_ps(_mm_set1_ps(scale_), table_lookup4<95, 5>(t_, _mm_loadu_ps(w.lambda.data()))));
+    return s;
+  }
   float max_value() const override { return max_; }
  private:
   const float* t_;
@@ -94,7 +115,7 @@ class TabulatedSpectrum final : public SpectrumAt<TabulatedSpectrum> {
 
 // Planck's law tabulated at 1 nm over 360-830 nm (emitters are evaluated at every path vertex;
 // linear interpolation of the smooth curve errs by < 1e-5 relative, an exp() per lookup costs more).
-class BlackbodySpectrum final : public SpectrumAt<BlackbodySpectrum> {
+class BlackbodySpectrum final : public Spectrum {
  public:
   BlackbodySpectrum(float kelvin, float scale) {
     double y = integrate_y([&](double nm) { return blackbody(nm, kelvin); });
@@ -103,12 +124,11 @@ class BlackbodySpectrum final : public SpectrumAt<BlackbodySpectrum> {
     double peak_nm = 2.8977721e6 / kelvin;  // Wien's displacement law
     max_ = float(norm * blackbody(std::clamp(peak_nm, 360.0, 830.0), kelvin));
   }
-  float value(float l) const override {
-    float f = l - kLambdaMin;
-    if (!(f >= 0) || f > kN - 1) return 0;
-    int i = std::min(int(f), kN - 2);
-    float a = f - i;
-    return (1 - a) * table_[i] + a * table_[i + 1];
+  float value(float l) const override { return table_lookup<kN, 1>(table_.data(), l); }
+  SampledSpectrum sample(const SampledWavelengths& w) const override {
+    SampledSpectrum s;
+    _mm_storeu_ps(&s[0], table_lookup4<kN, 1>(table_.data(), _mm_loadu_ps(w.lambda.data())));
+    return s;
   }
   float max_value() const override { return max_; }
  private:
@@ -235,15 +255,20 @@ SampledWavelengths SampledWavelengths::sample_visible(float u) {
 }
 
 Vec3 to_xyz(const SampledSpectrum& L, const SampledWavelengths& w) {
-  float X = 0, Y = 0, Z = 0;
-  for (int i = 0; i < kNumWavelengths; ++i) {
-    if (w.pdf[i] == 0) continue;
-    float v = L[i] / w.pdf[i];
-    X += v * cie_x(w.lambda[i]);
-    Y += v * cie_y(w.lambda[i]);
-    Z += v * cie_z(w.lambda[i]);
-  }
-  float norm = float(1.0 / (kNumWavelengths * cie_y_integral()));
+  static_assert(kNumWavelengths == 4);
+  // Every camera sample passes here: the four wavelengths in one SSE pass, a terminated one
+  // (pdf 0) contributing nothing.
+  const __m128 lambda = _mm_loadu_ps(w.lambda.data()), pdf = _mm_loadu_ps(w.pdf.data());
+  const __m128 live = _mm_cmp_ps(pdf, _mm_setzero_ps(), _CMP_NEQ_UQ);
+  const __m128 v = _mm_and_ps(live, _mm_div_ps(_mm_loadu_ps(L.v.data()), pdf));
+  auto sum = [](__m128 x) {
+    x = _mm_add_ps(x, _mm_movehl_ps(x, x));
+    return _mm_cvtss_f32(_mm_add_ss(x, _mm_shuffle_ps(x, x, 1)));
+  };
+  const float X = sum(_mm_mul_ps(v, table_lookup4<kCieSamples, 1>(kCieX, lambda)));
+  const float Y = sum(_mm_mul_ps(v, table_lookup4<kCieSamples, 1>(kCieY, lambda)));
+  const float Z = sum(_mm_mul_ps(v, table_lookup4<kCieSamples, 1>(kCieZ, lambda)));
+  static const float norm = float(1.0 / (kNumWavelengths * cie_y_integral()));
   return {X * norm, Y * norm, Z * norm};
 }
 

@@ -33,6 +33,9 @@ class Material {
   virtual float pdf(const TextureContext& tc, Vec3 wo, Vec3 wi, const SampledWavelengths& w) const = 0;
   virtual std::optional<BsdfSample> sample(const TextureContext& tc, Vec3 wo, float uc, Vec2 u,
                                            SampledWavelengths& w) const = 0;
+  // False if sample() ignores its `uc` (a single lobe): the integrator then skips drawing it,
+  // which keeps every other sample dimension unchanged.
+  virtual bool uses_lobe_choice() const { return true; }
   // True if every lobe is a delta: light sampling is then skipped at this vertex.
   virtual bool is_delta() const { return false; }
   // The fraction of light that a straight line carries through the surface here unchanged (the

@@ -10,15 +10,36 @@
 
 namespace sweep {
 
+class SpectrumTexture;
+
 struct TextureContext {
+  TextureContext() = default;
+  TextureContext(Vec3 p_, Vec2 uv_) : p(p_), uv(uv_) {}
   Vec3 p;
   Vec2 uv;
+  // The last value SpectrumTexture::at() computed here. A material reads its texture in eval()
+  // (light sampling) and again in sample() at the same point and wavelengths: the second read is
+  // then a copy instead of a texture lookup and a spectrum evaluation.
+  mutable const SpectrumTexture* memo_texture = nullptr;
+  mutable const SampledWavelengths* memo_w = nullptr;
+  mutable float memo_lambda0 = 0;
+  mutable SampledSpectrum memo;
 };
 
 class SpectrumTexture {
  public:
   virtual ~SpectrumTexture() = default;
   virtual SampledSpectrum evaluate(const TextureContext& ctx, const SampledWavelengths& w) const = 0;
+  // evaluate(), remembered in the context for the next call with the same texture and wavelengths
+  // (their values are compared too: a caller may change w in place between calls).
+  SampledSpectrum at(const TextureContext& ctx, const SampledWavelengths& w) const {
+    if (ctx.memo_texture == this && ctx.memo_w == &w && ctx.memo_lambda0 == w.lambda[0]) return ctx.memo;
+    ctx.memo = evaluate(ctx, w);
+    ctx.memo_texture = this;
+    ctx.memo_w = &w;
+    ctx.memo_lambda0 = w.lambda[0];
+    return ctx.memo;
+  }
   // An upper bound of the value over all points and wavelengths (for light powers, sanity checks).
   virtual float max_value() const = 0;
 };

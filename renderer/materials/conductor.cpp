@@ -35,6 +35,7 @@ class Conductor final : public Material {
     return ggx_.D_visible(wo, wm) / (4 * std::abs(dot(wo, wm)));
   }
 
+  bool uses_lobe_choice() const override { return false; }
   std::optional<BsdfSample> sample(const TextureContext& tc, Vec3 wo, float, Vec2 u, SampledWavelengths& w) const override {
     if (wo.z == 0) return std::nullopt;
     if (smooth_) {

@@ -12,7 +12,7 @@ class Diffuse final : public Material {
   explicit Diffuse(TexturePtr r) : r_(std::move(r)) {}
   SampledSpectrum eval(const TextureContext& tc, Vec3 wo, Vec3 wi, const SampledWavelengths& w) const override {
     if (wo.z * wi.z <= 0) return SampledSpectrum(0.f);
-    return r_->evaluate(tc, w) * kInvPi;
+    return r_->at(tc, w) * kInvPi;
   }
   float pdf(const TextureContext&, Vec3 wo, Vec3 wi, const SampledWavelengths&) const override {
     return wo.z * wi.z > 0 ? std::abs(wi.z) * kInvPi : 0.f;
@@ -21,8 +21,9 @@ class Diffuse final : public Material {
     Vec3 wi = sample_cosine_hemisphere(u);
     if (wo.z < 0) wi.z = -wi.z;  // reflect on the side the light came from (two-sided)
     if (wi.z == 0) return std::nullopt;
-    return BsdfSample{r_->evaluate(tc, w) * kInvPi, wi, std::abs(wi.z) * kInvPi, false};
+    return BsdfSample{r_->at(tc, w) * kInvPi, wi, std::abs(wi.z) * kInvPi, false};
   }
+  bool uses_lobe_choice() const override { return false; }
   SampledSpectrum albedo(const TextureContext& tc, const SampledWavelengths& w) const override { return r_->evaluate(tc, w); }
 
  private:

@@ -31,7 +31,7 @@ class Plastic final : public Material {
   SampledSpectrum eval(const TextureContext& tc, Vec3 wo, Vec3 wi, const SampledWavelengths& w) const override {
     if (wo.z * wi.z <= 0) return SampledSpectrum(0.f);
     float Fo = fresnel_dielectric(std::abs(wo.z), eta_), Fi = fresnel_dielectric(std::abs(wi.z), eta_);
-    SampledSpectrum R = r_->evaluate(tc, w), f;
+    SampledSpectrum R = r_->at(tc, w), f;
     for (int i = 0; i < kNumWavelengths; ++i)
       f[i] = (1 - Fo) * (1 - Fi) * R[i] / (kPi * eta_ * eta_ * (1 - R[i] * fdr_inside_));
     return f;

@@ -175,4 +175,47 @@ TEST_CASE("a spectrum's four-wavelength evaluation equals its value at each wave
         CHECK(std::abs(s[i] - v) <= 1e-6f * std::max(1.f, std::abs(v)));
       }
     }
+  // The tables' edges and beyond (the vectorised lookups clamp their gathers into the table and
+  // must still give 0 outside it), and a NaN wavelength, which is outside too.
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (auto lambdas : {std::array<float, 4>{359.5f, 360.f, 830.f, 830.5f}, std::array<float, 4>{nan, 1000.f, -5.f, 829.99f},
+                       std::array<float, 4>{360.001f, 364.9f, 365.f, 825.2f}})
+    for (size_t k = 0; k < spectra.size(); ++k) {
+      SampledWavelengths w;
+      w.lambda = lambdas;
+      w.pdf.fill(1.f);
+      SampledSpectrum s = spectra[k]->sample(w);
+      for (int i = 0; i < kNumWavelengths; ++i) {
+        float v = spectra[k]->value(w.lambda[i]);
+        INFO("spectrum " << k << " at " << w.lambda[i] << " nm");
+        if (std::isnan(v)) continue;  // a sigmoid's own value at NaN: not a table's
+        CHECK(std::abs(s[i] - v) <= 1e-6f * std::max(1.f, std::abs(v)));
+      }
+    }
+}
+
+TEST_CASE("to_xyz is the pdf-weighted sum of the matching functions over the live wavelengths", "[color]") {
+  // The reference is the plain scalar sum; to_xyz itself is vectorised. A terminated wavelength
+  // (pdf 0) contributes nothing, whatever its value. 1e-6 relative: summation order only.
+  const double norm = 1.0 / (kNumWavelengths * cie_y_integral());
+  for (float u : {0.f, 0.21f, 0.5f, 0.77f, 0.999f}) {
+    SampledWavelengths w = SampledWavelengths::sample_visible(u);
+    SampledSpectrum L;
+    for (int i = 0; i < kNumWavelengths; ++i) L[i] = 0.3f + 0.5f * float(i);
+    for (bool terminated : {false, true}) {
+      if (terminated) w.terminate_secondary();
+      double X = 0, Y = 0, Z = 0;
+      for (int i = 0; i < kNumWavelengths; ++i) {
+        if (w.pdf[i] == 0) continue;
+        X += L[i] / w.pdf[i] * cie_x(w.lambda[i]);
+        Y += L[i] / w.pdf[i] * cie_y(w.lambda[i]);
+        Z += L[i] / w.pdf[i] * cie_z(w.lambda[i]);
+      }
+      Vec3 xyz = to_xyz(L, w);
+      INFO("u " << u << (terminated ? ", secondaries terminated" : ""));
+      CHECK(xyz.x == Approx(X * norm).epsilon(1e-6));
+      CHECK(xyz.y == Approx(Y * norm).epsilon(1e-6));
+      CHECK(xyz.z == Approx(Z * norm).epsilon(1e-6));
+    }
+  }
 }

@@ -50,6 +50,45 @@ TEST_CASE("Sampler values depend only on pixel, index, dimension and seed", "[sa
   CHECK(c.get_1d() != a1);
 }
 
+TEST_CASE("a sampler that kept a pixel's seeds gives what a fresh one gives; skip() passes dimensions over", "[sampler]") {
+  // The per-pixel seed cache (the first 64 dimensions and the camera set) must be invisible: a
+  // sampler that drew a pixel's other samples first, or another pixel, or went past the cache,
+  // gives bit for bit what a new sampler gives at the same sample.
+  auto draw = [](Sampler& s, int px, int py, int index) {
+    s.start_pixel_sample(px, py, index);
+    std::vector<float> v;
+    CameraDimensions c = s.camera_dimensions();
+    v.insert(v.end(), {c.wavelength, c.film.x, c.film.y, c.lens.x, c.lens.y, c.time});
+    for (int k = 0; k < 50; ++k) {  // dimensions 7 to 156: through and past the cache
+      v.push_back(s.get_1d());
+      Vec2 p = s.get_2d();
+      v.insert(v.end(), {p.x, p.y});
+    }
+    return v;
+  };
+  Sampler used(16, 3);
+  for (int i = 0; i < 16; ++i) draw(used, 4, 2, i);
+  draw(used, 5, 2, 0);
+  for (int index : {0, 7, 15}) {
+    Sampler fresh(16, 3);
+    auto a = draw(fresh, 4, 2, index);
+    draw(used, 4, 2, (index + 1) % 16);  // same pixel, another sample, between the two
+    CHECK(draw(used, 4, 2, index) == a);
+  }
+  // skip(n) leaves the sampler where n drawn dimensions would.
+  Sampler a(16, 3), b(16, 3);
+  a.start_pixel_sample(1, 1, 5);
+  b.start_pixel_sample(1, 1, 5);
+  a.camera_dimensions();
+  b.camera_dimensions();
+  a.get_1d();
+  a.get_2d();
+  b.skip(3);
+  CHECK(a.get_1d() == b.get_1d());
+  Vec2 pa = a.get_2d(), pb = b.get_2d();
+  CHECK((pa.x == pb.x && pa.y == pb.y));
+}
+
 TEST_CASE("Sampler mean over a pixel's samples is 1/2 with far less than random error", "[sampler]") {
   // With 64 stratified samples, the mean of a 1D dimension is within 1/64 of 1/2 (each elementary
   // interval holds a point); independent uniforms would have std. error 0.036, twice that bound.

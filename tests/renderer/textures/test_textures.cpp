@@ -152,3 +152,25 @@ TEST_CASE("a textured quad under uniform light renders the texture's mean", "[te
   // ramp (32 pixels over 4 texels, box filter).
   CHECK(s2.mean == Approx(texel_mean).epsilon(0.01));
 }
+
+TEST_CASE("a texture value remembered in its context is the value evaluate() gives, and is never stale", "[texture]") {
+  // SpectrumTexture::at() keeps the last value in the context for a material that reads its
+  // texture twice at one shading point. It must return evaluate()'s value, and evaluate again for
+  // another texture or when the wavelengths change (in place or another object).
+  TexturePtr red = make_constant_texture(make_rgb_albedo({0.8f, 0.1f, 0.1f}));
+  TexturePtr checker = texture_from({{"texture", "checker"}, {"color0", 0.2}, {"color1", 0.9}});
+  TextureContext tc{{0, 0, 0}, {0.3f, 0.6f}};
+  SampledWavelengths w = SampledWavelengths::sample_uniform(0.1f), w2 = SampledWavelengths::sample_uniform(0.6f);
+  auto same = [](SampledSpectrum a, SampledSpectrum b) {
+    for (int i = 0; i < kNumWavelengths; ++i)
+      if (a[i] != b[i]) return false;
+    return true;
+  };
+  CHECK(same(red->at(tc, w), red->evaluate(tc, w)));
+  CHECK(same(red->at(tc, w), red->evaluate(tc, w)));  // from the memo
+  CHECK(same(checker->at(tc, w), checker->evaluate(tc, w)));  // another texture
+  CHECK(same(red->at(tc, w2), red->evaluate(tc, w2)));  // other wavelengths
+  w2.lambda[0] += 50;  // changed in place
+  CHECK(same(red->at(tc, w2), red->evaluate(tc, w2)));
+  CHECK(!same(red->evaluate(tc, w), red->evaluate(tc, w2)));  // the check above can fail
+}
