@@ -41,53 +41,12 @@ class AreaLight final : public Light {
   }
 
   std::optional<LightSample> sample(Vec3 ref, float time, Vec2 u, const SampledWavelengths& w) const override {
-    if (sphere_) {
-      auto [c, r] = world_sphere(time);
-      Vec3 dc = c - ref;
-      float d2 = dot(dc, dc);
-      if (d2 > r * r * 1.0001f) {
-        float sin2 = r * r / d2, cos_max = safe_sqrt(1 - sin2);
-        Frame f(normalize(dc));
-        Vec3 wi = f.to_world(sample_uniform_cone(u, cos_max));
-        auto t = intersect_sphere(ref, wi, c, r, 0, std::numeric_limits<float>::infinity());
-        // Rounding can make a grazing direction miss: take the tangent point's distance then.
-        float dist = t ? *t : std::sqrt(std::max(0.f, d2 - r * r));
-        Vec3 p = ref + wi * dist, n = normalize(p - c);
-        LightSample s{radiance(n, -wi, w), wi, dist, 1 / (2 * kPi * (1 - cos_max))};
-        if (s.L.is_black()) return std::nullopt;
-        return s;
-      }
-    }
-    // pmf × pdf_area is 1/area either way, as pdf_hit() has it.
-    float pmf = 1;
-    ShapeSample ss;
-    if (quad_) {
-      ss = {quad_->corner + quad_->e1 * u.x + quad_->e2 * u.y, quad_->n, 1 / quad_->area};
-    } else {
-      float ur;
-      int prim = prims_.sample_discrete(u.x, &pmf, &ur);
-      ss = o_.shape->sample_primitive(prim, {ur, u.y});
-    }
-    Vec3 p = ss.p, n = ss.n;
-    float area_scale = 1;
-    if (o_.instanced) {
-      Affine xf = o_.motion.at(time);
-      Vec3 nw = xf.normal(n);
-      // The cofactor matrix maps n to det(M)·M^{-T}n, whose length is the local area scale.
-      area_scale = length(nw);
-      p = xf.point(p);
-      n = normalize(nw);
-    }
-    Vec3 d = p - ref;
-    float d2 = dot(d, d);
-    if (d2 == 0) return std::nullopt;
-    float dist = std::sqrt(d2);
-    Vec3 wi = d / dist;
-    float cos_l = std::abs(dot(n, wi));
-    if (cos_l == 0) return std::nullopt;
-    LightSample s{radiance(n, -wi, w), wi, dist, pmf * ss.pdf_area / area_scale * d2 / cos_l};
-    if (s.L.is_black()) return std::nullopt;
-    return s;
+    // The still rectangle (every Cornell room's light) inline; the other cases out of line, so
+    // that their registers and stack do not weigh on this one (measured: 139 instructions a call
+    // with everything in one body).
+    if (sphere_) return sample_sphere_or_area(ref, time, u, w);
+    if (!quad_ || o_.instanced) return sample_area(ref, time, u, w);
+    return towards(ref, quad_->corner + quad_->e1 * u.x + quad_->e2 * u.y, quad_->n, 1 / quad_->area, w);
   }
 
   float pdf_hit(Vec3 ref, const SurfaceHit& h, float time) const override {
@@ -118,6 +77,63 @@ class AreaLight final : public Light {
   json describe() const override { return {{"type", "area"}, {"object", o_.name}}; }
 
  private:
+  // The light sample at point p (normal n) of area density pdf_area, seen from ref.
+  std::optional<LightSample> towards(Vec3 ref, Vec3 p, Vec3 n, float pdf_area, const SampledWavelengths& w) const {
+    Vec3 d = p - ref;
+    float d2 = dot(d, d);
+    if (d2 == 0) return std::nullopt;
+    float dist = std::sqrt(d2);
+    Vec3 wi = d / dist;
+    float cos_l = std::abs(dot(n, wi));
+    if (cos_l == 0) return std::nullopt;
+    LightSample s{radiance(n, -wi, w), wi, dist, pdf_area * d2 / cos_l};
+    if (s.L.is_black()) return std::nullopt;
+    return s;
+  }
+
+  // A sphere seen from outside: a direction in the cone it subtends. From inside (or on it), by area.
+  [[gnu::noinline]] std::optional<LightSample> sample_sphere_or_area(Vec3 ref, float time, Vec2 u, const SampledWavelengths& w) const {
+    auto [c, r] = world_sphere(time);
+    Vec3 dc = c - ref;
+    float d2 = dot(dc, dc);
+    if (!(d2 > r * r * 1.0001f)) return sample_area(ref, time, u, w);
+    float sin2 = r * r / d2, cos_max = safe_sqrt(1 - sin2);
+    Frame f(normalize(dc));
+    Vec3 wi = f.to_world(sample_uniform_cone(u, cos_max));
+    auto t = intersect_sphere(ref, wi, c, r, 0, std::numeric_limits<float>::infinity());
+    // Rounding can make a grazing direction miss: take the tangent point's distance then.
+    float dist = t ? *t : std::sqrt(std::max(0.f, d2 - r * r));
+    Vec3 p = ref + wi * dist, n = normalize(p - c);
+    LightSample s{radiance(n, -wi, w), wi, dist, 1 / (2 * kPi * (1 - cos_max))};
+    if (s.L.is_black()) return std::nullopt;
+    return s;
+  }
+
+  // By area: a primitive in proportion to its area (pmf × pdf_area is 1/area, as pdf_hit() has
+  // it), moved to where the object is at `time`.
+  [[gnu::noinline]] std::optional<LightSample> sample_area(Vec3 ref, float time, Vec2 u, const SampledWavelengths& w) const {
+    float pmf = 1;
+    ShapeSample ss;
+    if (quad_) {
+      ss = {quad_->corner + quad_->e1 * u.x + quad_->e2 * u.y, quad_->n, 1 / quad_->area};
+    } else {
+      float ur;
+      int prim = prims_.sample_discrete(u.x, &pmf, &ur);
+      ss = o_.shape->sample_primitive(prim, {ur, u.y});
+    }
+    Vec3 p = ss.p, n = ss.n;
+    float area_scale = 1;
+    if (o_.instanced) {
+      Affine xf = o_.motion.at(time);
+      Vec3 nw = xf.normal(n);
+      // The cofactor matrix maps n to det(M)·M^{-T}n, whose length is the local area scale.
+      area_scale = length(nw);
+      p = xf.point(p);
+      n = normalize(nw);
+    }
+    return towards(ref, p, n, pmf * ss.pdf_area / area_scale, w);
+  }
+
   // Radiance leaving a surface point with normal n in direction wo.
   SampledSpectrum radiance(Vec3 n, Vec3 wo, const SampledWavelengths& w) const {
     if (!o_.two_sided_emission && dot(n, wo) <= 0) return SampledSpectrum(0.f);

@@ -1,5 +1,7 @@
 #include "renderer/sampler.h"
 
+#include <immintrin.h>
+
 #include "renderer/sobol_dims.h"
 
 namespace sweep {
@@ -61,11 +63,31 @@ struct Dim1ByteTables {
 };
 static const Dim1ByteTables kDim1;
 
-static uint32_t scrambled_dim1(uint32_t index, uint32_t seed) {
+// reverse_bits(laine_karras(v, seed)) in four lanes at once (SSE4.1 multiplies, SSSE3 byte
+// shuffles for the reversal: each byte's bits through a nibble table, then the bytes of each lane
+// in reverse order). The same bits as the scalar form; a camera sample's six coordinates and a
+// 2D draw's two take one pass instead of one 20-instruction reversal each.
+static inline __m128i scramble_reverse4(__m128i v, __m128i seed) {
+  v = _mm_xor_si128(v, _mm_mullo_epi32(v, _mm_set1_epi32(0x3d20adea)));
+  v = _mm_add_epi32(v, seed);
+  v = _mm_mullo_epi32(v, _mm_or_si128(_mm_srli_epi32(seed, 16), _mm_set1_epi32(1)));
+  v = _mm_xor_si128(v, _mm_mullo_epi32(v, _mm_set1_epi32(0x05526c56)));
+  v = _mm_xor_si128(v, _mm_mullo_epi32(v, _mm_set1_epi32(0x53a22864)));
+  const __m128i rev_nibble = _mm_setr_epi8(0, 8, 4, 12, 2, 10, 6, 14, 1, 9, 5, 13, 3, 11, 7, 15);
+  const __m128i low = _mm_set1_epi8(0x0F);
+  const __m128i lo = _mm_and_si128(v, low), hi = _mm_and_si128(_mm_srli_epi16(v, 4), low);
+  const __m128i bytes = _mm_or_si128(_mm_slli_epi16(_mm_shuffle_epi8(rev_nibble, lo), 4), _mm_shuffle_epi8(rev_nibble, hi));
+  return _mm_shuffle_epi8(bytes, _mm_setr_epi8(3, 2, 1, 0, 7, 6, 5, 4, 11, 10, 9, 8, 15, 14, 13, 12));
+}
+
+// to_unit_float of each lane (exact: the 24-bit integers convert without rounding).
+static inline __m128 to_unit_float4(__m128i v) { return _mm_mul_ps(_mm_cvtepi32_ps(_mm_srli_epi32(v, 8)), _mm_set1_ps(0x1p-24f)); }
+
+static uint32_t dim1_reversed(uint32_t index) {
   uint32_t r = kDim1.t[0][index & 0xFF];
   if (index > 0xFF)  // rare: more than 256 samples a pixel
     r ^= kDim1.t[1][index >> 8 & 0xFF] ^ kDim1.t[2][index >> 16 & 0xFF] ^ kDim1.t[3][index >> 24];
-  return reverse_bits(laine_karras(r, seed));
+  return r;
 }
 
 // One round of Kensler's hash on the bits under `w` (a mask 2^k − 1 ≥ l − 1): a bijection of [0, 2^k).
@@ -146,25 +168,20 @@ Sampler::Sampler(int spp, uint64_t seed) : spp_(uint32_t(spp)), pow2_((spp_ & (s
   table_ = std::move(t);
 }
 
-uint32_t Sampler::shuffle(uint32_t seed) const {
-  if (dim_ < table_rows_) return table_data_[size_t(dim_) * spp_ + ((index_ ^ seed) & (spp_ - 1))];
+uint32_t Sampler::shuffle_computed(uint32_t seed) const {
   return pow2_ ? permutation_element_pow2(index_, spp_ - 1, seed) : permutation_element(index_, spp_, seed);
 }
 
-const Sampler::DimSeeds& Sampler::seeds(uint32_t dim) {
-  auto dim_seeds = [](uint64_t pixel_hash, uint32_t d) -> DimSeeds {
-    // One mix per dimension: pixel_hash is already a full hash of (pixel, seed).
-    uint64_t h = mix_bits(pixel_hash ^ (uint64_t(d) * 0x9e3779b97f4a7c15ULL));
-    return {uint32_t(h), uint32_t(h >> 32), uint32_t(mix_bits(h))};
-  };
+const Sampler::DimSeeds& Sampler::new_seeds(uint32_t dim) {
+  // One mix per dimension: pixel_hash_ is already a full hash of (pixel, seed).
+  const uint64_t h = mix_bits(pixel_hash_ ^ (uint64_t(dim) * 0x9e3779b97f4a7c15ULL));
+  const DimSeeds s{uint32_t(h), uint32_t(h >> 32), uint32_t(mix_bits(h))};
   if (dim >= kSeedDims) {  // deep paths: not kept (seeds_[0], never a draw's, is the scratch slot)
-    seeds_[0] = dim_seeds(pixel_hash_, dim);
+    seeds_[0] = s;
     return seeds_[0];
   }
-  if (!(seeds_valid_ >> dim & 1)) {
-    seeds_[dim] = dim_seeds(pixel_hash_, dim);
-    seeds_valid_ |= uint64_t(1) << dim;
-  }
+  seeds_[dim] = s;
+  seeds_valid_ |= uint64_t(1) << dim;
   return seeds_[dim];
 }
 
@@ -178,7 +195,11 @@ Vec2 Sampler::get_2d() {
   dim_ += 2;
   const DimSeeds& s = seeds(dim_);
   uint32_t idx = shuffle(s.shuffle);
-  return {to_unit_float(scrambled_dim0(idx, s.scramble0)), to_unit_float(scrambled_dim1(idx, s.scramble1))};
+  const __m128i v = _mm_setr_epi32(int(idx), int(dim1_reversed(idx)), 0, 0);
+  const __m128i seed = _mm_setr_epi32(int(s.scramble0), int(s.scramble1), 0, 0);
+  alignas(16) float f[4];
+  _mm_store_ps(f, to_unit_float4(scramble_reverse4(v, seed)));
+  return {f[0], f[1]};
 }
 
 // Which Sobol' dimension feeds which camera dimension. The lens pair takes (0, 1), a
@@ -198,8 +219,9 @@ CameraDimensions Sampler::camera_dimensions(bool aimed) {
     for (int k = 0; k < 6; ++k) camera_seeds_[k + 1] = uint32_t(mix_bits(h ^ (uint64_t(k + 1) * 0xd1b54a32d192ed03ULL)) >> 32);
     camera_seeds_valid_ = true;
   }
-  const uint32_t idx = shuffle(camera_seeds_[0]);
-  auto dim = [&](int sobol_dim, int k) { return reverse_bits(laine_karras(sobol_reversed(sobol_dim, idx), camera_seeds_[k + 1])); };
+  uint32_t point[kSobolDims];
+  sobol_reversed_all(shuffle(camera_seeds_[0]), point);
+
   // The four hero wavelengths sit at u + i/4 (mod 1), so their set depends on frac(4u) only and
   // the hero's quarter on ⌊4u⌋. Rotating the bits two places right hands the set the coordinate's
   // leading (best stratified) bits and the hero's quarter its last two (fully scrambled, so still
@@ -211,12 +233,21 @@ CameraDimensions Sampler::camera_dimensions(bool aimed) {
   // 1024 spp): noise 1.32e-3 → 1.06e-3, blue 1.91e-3 → 1.34e-3; the two other orders of the
   // pixel filter, wavelength and line tried were within 1 % of this one.
   const int wl_dim = aimed ? 2 : 5, t_dim = aimed ? 5 : 2;
-  const uint32_t wl = dim(wl_dim, 0);
+  // Coordinate k (wavelength, film x, film y, lens x, lens y, time) takes its Sobol' dimension
+  // and scramble seed k + 1; the six in two four-lane passes.
+  const __m128i a = scramble_reverse4(_mm_setr_epi32(int(point[wl_dim]), int(point[3]), int(point[4]), int(point[0])),
+                                      _mm_loadu_si128(reinterpret_cast<const __m128i*>(camera_seeds_ + 1)));
+  const __m128i b = scramble_reverse4(_mm_setr_epi32(int(point[1]), int(point[t_dim]), 0, 0),
+                                      _mm_setr_epi32(int(camera_seeds_[5]), int(camera_seeds_[6]), 0, 0));
+  alignas(16) float fa[4], fb[4];
+  _mm_store_ps(fa, to_unit_float4(a));
+  _mm_store_ps(fb, to_unit_float4(b));
+  const uint32_t wl = uint32_t(_mm_cvtsi128_si32(a));
   CameraDimensions c;
   c.wavelength = to_unit_float(wl >> 2 | wl << 30);
-  c.film = {to_unit_float(dim(3, 1)), to_unit_float(dim(4, 2))};
-  c.lens = {to_unit_float(dim(0, 3)), to_unit_float(dim(1, 4))};
-  c.time = to_unit_float(dim(t_dim, 5));
+  c.film = {fa[1], fa[2]};
+  c.lens = {fa[3], fb[0]};
+  c.time = fb[1];
   dim_ = 6;  // the dimensions 1..6 that the camera's get_1d/get_2d draws used to take
   return c;
 }

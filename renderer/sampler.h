@@ -71,7 +71,12 @@ class Sampler {
   uint64_t seed() const { return seed_; }
 
  private:
-  uint32_t shuffle(uint32_t seed) const;
+  // Dimension dim_'s permutation of the sample index: from the table where it has the row.
+  uint32_t shuffle(uint32_t seed) const {
+    if (dim_ < table_rows_) return table_data_[size_t(dim_) * spp_ + ((index_ ^ seed) & (spp_ - 1))];
+    return shuffle_computed(seed);
+  }
+  uint32_t shuffle_computed(uint32_t seed) const;
   // A dimension's seeds (index permutation, first and second coordinate's scramble) are functions
   // of the pixel and the dimension only: worked out at a pixel's first sample and kept for the
   // rest, for the first kSeedDims dimensions and the camera's set.
@@ -79,7 +84,11 @@ class Sampler {
     uint32_t shuffle, scramble0, scramble1;
   };
   static constexpr uint32_t kSeedDims = 64;
-  const DimSeeds& seeds(uint32_t dim);
+  const DimSeeds& seeds(uint32_t dim) {
+    if (dim < kSeedDims && (seeds_valid_ >> dim & 1)) return seeds_[dim];
+    return new_seeds(dim);
+  }
+  const DimSeeds& new_seeds(uint32_t dim);
   DimSeeds seeds_[kSeedDims];
   uint64_t seeds_valid_ = 0;  // bit d: seeds_[d] holds this pixel's
   uint32_t camera_seeds_[7];  // the camera set's permutation seed, then each dimension's scramble

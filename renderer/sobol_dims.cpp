@@ -72,6 +72,10 @@ uint32_t sobol_reversed(int dim, uint32_t index) {
   return r;
 }
 
+void sobol_reversed_all(uint32_t index, uint32_t out[kSobolDims]) {
+  for (int d = 0; d < kSobolDims; ++d) out[d] = sobol_reversed(d, index);
+}
+
 uint32_t sobol_point(int dim, uint32_t index) { return reverse32(sobol_reversed(dim, index)); }
 
 }  // namespace sweep

@@ -14,6 +14,8 @@ constexpr int kSobolDims = 6;
 // reversed: bit 0 holds the point's most significant bit. The Owen scramble in the sampler works
 // on reversed values, so the hot path never reverses twice.
 uint32_t sobol_reversed(int dim, uint32_t index);
+// All kSobolDims dimensions of point `index` at once (one call per camera sample, not six).
+void sobol_reversed_all(uint32_t index, uint32_t out[kSobolDims]);
 
 // The same point in ordinary bit order (for tests and reference code).
 uint32_t sobol_point(int dim, uint32_t index);

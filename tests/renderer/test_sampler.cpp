@@ -50,7 +50,7 @@ TEST_CASE("Sampler values depend only on pixel, index, dimension and seed", "[sa
   CHECK(c.get_1d() != a1);
 }
 
-TEST_CASE("a sampler that kept a pixel's seeds gives what a fresh one gives; skip() passes dimensions over", "[sampler]") {
+TEST_CASE("a sampler that kept a pixel's seeds gives what a fresh one gives, and skip() passes dimensions over", "[sampler]") {
   // The per-pixel seed cache (the first 64 dimensions and the camera set) must be invisible: a
   // sampler that drew a pixel's other samples first, or another pixel, or went past the cache,
   // gives bit for bit what a new sampler gives at the same sample.
