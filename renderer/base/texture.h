@@ -19,7 +19,8 @@ struct TextureContext {
   Vec2 uv;
   // The last value SpectrumTexture::at() computed here. A material reads its texture in eval()
   // (light sampling) and again in sample() at the same point and wavelengths: the second read is
-  // then a copy instead of a texture lookup and a spectrum evaluation.
+  // then a copy instead of a texture lookup and a spectrum evaluation. A context is one shading
+  // point: for another point make a new context (changing p or uv in place would keep the memo).
   mutable const SpectrumTexture* memo_texture = nullptr;
   mutable const SampledWavelengths* memo_w = nullptr;
   mutable float memo_lambda0 = 0;
