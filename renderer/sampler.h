@@ -89,9 +89,9 @@ class Sampler {
     return new_seeds(dim);
   }
   const DimSeeds& new_seeds(uint32_t dim);
-  DimSeeds seeds_[kSeedDims];
+  DimSeeds seeds_[kSeedDims]{};
   uint64_t seeds_valid_ = 0;  // bit d: seeds_[d] holds this pixel's
-  uint32_t camera_seeds_[7];  // the camera set's permutation seed, then each dimension's scramble
+  uint32_t camera_seeds_[7]{};  // the camera set's permutation seed, then each dimension's scramble
   bool camera_seeds_valid_ = false;
   uint32_t spp_;
   bool pow2_;  // spp a power of two: the index permutation needs no cycle walk

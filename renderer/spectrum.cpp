@@ -25,10 +25,11 @@ float table_lookup(const float* t, float lambda) {
 
 // table_lookup at four wavelengths at once (AVX2 gathers). Emitters and the CMFs are looked up at
 // every path vertex and camera sample; the scalar form, one index computation and two dependent
-// loads per wavelength, cost ~90 instructions for the four. Same arithmetic as table_lookup.
+// loads per wavelength, cost ~90 instructions for the four. The same operations as table_lookup,
+// lane by lane (the D65 table's 5 nm step is divided by, as there, not multiplied by its inverse).
 template <int n, int step>
 __m128 table_lookup4(const float* t, __m128 lambda) {
-  const __m128 f = _mm_mul_ps(_mm_sub_ps(lambda, _mm_set1_ps(kLambdaMin)), _mm_set1_ps(1.f / float(step)));
+  const __m128 f = _mm_div_ps(_mm_sub_ps(lambda, _mm_set1_ps(kLambdaMin)), _mm_set1_ps(float(step)));
   // NaN compares false: such a wavelength is outside, as in the scalar form.
   const __m128 inside = _mm_and_ps(_mm_cmp_ps(f, _mm_setzero_ps(), _CMP_GE_OQ), _mm_cmp_ps(f, _mm_set1_ps(float(n - 1)), _CMP_LE_OQ));
   const __m128 fc = _mm_and_ps(inside, f);  // 0 outside, so the gathers stay in the table

@@ -15,15 +15,25 @@ class SpectrumTexture;
 struct TextureContext {
   TextureContext() = default;
   TextureContext(Vec3 p_, Vec2 uv_) : p(p_), uv(uv_) {}
+  // A copy is a new context of the same point: it starts without a memo, so that a copy moved to
+  // another point (a bump-mapping offset, say) cannot read the original's value.
+  TextureContext(const TextureContext& o) : p(o.p), uv(o.uv) {}
+  TextureContext& operator=(const TextureContext& o) {
+    p = o.p;
+    uv = o.uv;
+    memo_texture = nullptr;
+    return *this;
+  }
   Vec3 p;
   Vec2 uv;
   // The last value SpectrumTexture::at() computed here. A material reads its texture in eval()
   // (light sampling) and again in sample() at the same point and wavelengths: the second read is
   // then a copy instead of a texture lookup and a spectrum evaluation. A context is one shading
-  // point: for another point make a new context (changing p or uv in place would keep the memo).
+  // point: for another point make a new context or a copy (changing p or uv in place would keep
+  // the memo).
   mutable const SpectrumTexture* memo_texture = nullptr;
   mutable const SampledWavelengths* memo_w = nullptr;
-  mutable float memo_lambda0 = 0;
+  mutable std::array<float, kNumWavelengths> memo_lambda{};
   mutable SampledSpectrum memo;
 };
 
@@ -32,13 +42,13 @@ class SpectrumTexture {
   virtual ~SpectrumTexture() = default;
   virtual SampledSpectrum evaluate(const TextureContext& ctx, const SampledWavelengths& w) const = 0;
   // evaluate(), remembered in the context for the next call with the same texture and wavelengths
-  // (their values are compared too: a caller may change w in place between calls).
+  // (all four wavelengths are compared too: a caller may change w in place between calls).
   SampledSpectrum at(const TextureContext& ctx, const SampledWavelengths& w) const {
-    if (ctx.memo_texture == this && ctx.memo_w == &w && ctx.memo_lambda0 == w.lambda[0]) return ctx.memo;
+    if (ctx.memo_texture == this && ctx.memo_w == &w && ctx.memo_lambda == w.lambda) return ctx.memo;
     ctx.memo = evaluate(ctx, w);
     ctx.memo_texture = this;
     ctx.memo_w = &w;
-    ctx.memo_lambda0 = w.lambda[0];
+    ctx.memo_lambda = w.lambda;
     return ctx.memo;
   }
   // An upper bound of the value over all points and wavelengths (for light powers, sanity checks).

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "renderer/sampler.h"
+#include "renderer/sobol_dims.h"
 
 using namespace sweep;
 
@@ -69,6 +70,7 @@ TEST_CASE("a sampler that kept a pixel's seeds gives what a fresh one gives, and
   Sampler used(16, 3);
   for (int i = 0; i < 16; ++i) draw(used, 4, 2, i);
   draw(used, 5, 2, 0);
+  draw(used, 4, 3, 0);  // another pixel in y only
   for (int index : {0, 7, 15}) {
     Sampler fresh(16, 3);
     auto a = draw(fresh, 4, 2, index);
@@ -87,6 +89,59 @@ TEST_CASE("a sampler that kept a pixel's seeds gives what a fresh one gives, and
   CHECK(a.get_1d() == b.get_1d());
   Vec2 pa = a.get_2d(), pb = b.get_2d();
   CHECK((pa.x == pb.x && pa.y == pb.y));
+}
+
+TEST_CASE("the sampler's draws are the documented composition of hashes, permutations and Owen scrambles", "[sampler]") {
+  // An independent scalar reference built from the exported pieces only (hash_combine, mix_bits,
+  // permutation_element, sobol_point, owen_scramble), written from the layout the sampler
+  // documents: the vectorised scrambles, the seed caches and the camera set's lane order must
+  // give these bits exactly, for unaimed and aimed samples, over several pixels and dimensions.
+  const uint32_t spp = 16;
+  const uint64_t seed = 5;
+  auto unit = [](uint32_t v) { return float(v >> 8) * 0x1p-24f; };
+  auto index_of = [&](uint64_t pixel_hash, uint32_t dim, uint32_t sample) {  // dimension dim's permuted index
+    uint64_t h = mix_bits(pixel_hash ^ (uint64_t(dim) * 0x9e3779b97f4a7c15ULL));
+    uint32_t row = uint32_t(hash_combine(seed, 0x51ed270b0000ULL + dim));
+    return std::pair{permutation_element((sample ^ uint32_t(h)) & (spp - 1), spp, row), h};
+  };
+  Sampler s(int(spp), seed);
+  for (auto [px, py] : {std::pair{0, 0}, {3, 1}, {3, 2}, {200, 7}})
+    for (bool aimed : {false, true})
+      for (uint32_t sample : {0u, 5u, 15u}) {
+        const uint64_t ph = hash_combine(hash_combine(uint64_t(px), uint64_t(py)), seed);
+        s.start_pixel_sample(px, py, int(sample));
+        CameraDimensions c = s.camera_dimensions(aimed);
+        auto [idx, h] = index_of(ph, 1, sample);
+        auto coord = [&](int sobol_dim, int k) {
+          uint32_t sk = uint32_t(mix_bits(h ^ (uint64_t(k + 1) * 0xd1b54a32d192ed03ULL)) >> 32);
+          return owen_scramble(sobol_point(sobol_dim, idx), sk);
+        };
+        const uint32_t wl = coord(aimed ? 2 : 5, 0);
+        INFO("pixel " << px << "," << py << " sample " << sample << (aimed ? " aimed" : ""));
+        CHECK(c.wavelength == unit(wl >> 2 | wl << 30));
+        CHECK(c.film.x == unit(coord(3, 1)));
+        CHECK(c.film.y == unit(coord(4, 2)));
+        CHECK(c.lens.x == unit(coord(0, 3)));
+        CHECK(c.lens.y == unit(coord(1, 4)));
+        CHECK(c.time == unit(coord(aimed ? 5 : 2, 5)));
+        // Then padded draws: 1D at dimension 7, 2D at 9, ..., out to dimension 78 (past the seed
+        // cache of 64, within the permutation table of 128 rows).
+        uint32_t dim = 6;
+        for (int k = 0; k < 48; ++k) {
+          if (k % 2 == 0) {
+            float x = s.get_1d();
+            auto [i1, h1] = index_of(ph, ++dim, sample);
+            CHECK(x == unit(owen_scramble(sobol_dim0(i1), uint32_t(h1 >> 32))));
+          } else {
+            Vec2 v = s.get_2d();
+            dim += 2;
+            auto [i2, h2] = index_of(ph, dim, sample);
+            CHECK(v.x == unit(owen_scramble(sobol_dim0(i2), uint32_t(h2 >> 32))));
+            CHECK(v.y == unit(owen_scramble(sobol_dim1(i2), uint32_t(mix_bits(h2)))));
+          }
+        }
+        CHECK(dim > 64);
+      }
 }
 
 TEST_CASE("Sampler mean over a pixel's samples is 1/2 with far less than random error", "[sampler]") {

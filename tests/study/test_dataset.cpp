@@ -239,6 +239,7 @@ TEST_CASE("dataset: SIGTERM (scancel) part-way through an item removes its tempo
     _exit(127);
   }
   // Wait until an item's temporary folder holds a finished file (its blurred image, written first).
+  // Up to 5 minutes: under the sanitizers on a loaded 2-core host the first file took over 60 s.
   auto temporary_with_a_file = [&] {
     std::error_code ec;
     for (auto& e : fs::directory_iterator(ds + "/items", ec))
@@ -246,9 +247,14 @@ TEST_CASE("dataset: SIGTERM (scancel) part-way through an item removes its tempo
     return false;
   };
   const auto t0 = std::chrono::steady_clock::now();
-  while (!temporary_with_a_file() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+  while (!temporary_with_a_file() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(300))
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  REQUIRE(temporary_with_a_file());
+  const bool started = temporary_with_a_file();
+  if (!started) {  // do not leave the renderer running
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+  }
+  REQUIRE(started);
   kill(pid, SIGTERM);
   int status = 0;
   waitpid(pid, &status, 0);

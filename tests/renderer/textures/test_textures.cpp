@@ -169,8 +169,20 @@ TEST_CASE("a texture value remembered in its context is the value evaluate() giv
   CHECK(same(red->at(tc, w), red->evaluate(tc, w)));
   CHECK(same(red->at(tc, w), red->evaluate(tc, w)));  // from the memo
   CHECK(same(checker->at(tc, w), checker->evaluate(tc, w)));  // another texture
-  CHECK(same(red->at(tc, w2), red->evaluate(tc, w2)));  // other wavelengths
-  w2.lambda[0] += 50;  // changed in place
-  CHECK(same(red->at(tc, w2), red->evaluate(tc, w2)));
-  CHECK(!same(red->evaluate(tc, w), red->evaluate(tc, w2)));  // the check above can fail
+  CHECK(same(red->at(tc, w), red->evaluate(tc, w)));  // the memo holds red at w again
+  CHECK(same(red->at(tc, w2), red->evaluate(tc, w2)));  // another wavelengths object
+  red->at(tc, w);
+  SampledWavelengths w3 = w;  // same object changed in place: one secondary wavelength only
+  red->at(tc, w3);
+  w3.lambda[2] += 50;
+  CHECK(same(red->at(tc, w3), red->evaluate(tc, w3)));
+  SampledWavelengths w4 = w;
+  w4.lambda[2] += 50;
+  CHECK(!same(red->evaluate(tc, w), red->evaluate(tc, w4)));  // so the checks above can fail
+  // A copy moved to another point does not read the original's memo.
+  TextureContext moved = tc;
+  moved.uv = {0.45f, 0.6f};  // the neighbouring square (scale 8)
+  checker->at(tc, w);
+  CHECK(same(checker->at(moved, w), checker->evaluate(moved, w)));
+  CHECK(!same(checker->evaluate(tc, w), checker->evaluate(moved, w)));
 }
