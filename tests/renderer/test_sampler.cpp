@@ -111,7 +111,11 @@ TEST_CASE("the sampler's draws are the documented composition of hashes, permuta
         const uint64_t ph = hash_combine(hash_combine(uint64_t(px), uint64_t(py)), seed);
         s.start_pixel_sample(px, py, int(sample));
         CameraDimensions c = s.camera_dimensions(aimed);
-        auto [idx, h] = index_of(ph, 1, sample);
+        // Plain variables, not a structured binding: the lambda below captures them, which
+        // clang 14 (the sanitizer build) does not allow for bindings.
+        const auto first = index_of(ph, 1, sample);
+        const uint32_t idx = first.first;
+        const uint64_t h = first.second;
         auto coord = [&](int sobol_dim, int k) {
           uint32_t sk = uint32_t(mix_bits(h ^ (uint64_t(k + 1) * 0xd1b54a32d192ed03ULL)) >> 32);
           return owen_scramble(sobol_point(sobol_dim, idx), sk);
