@@ -95,14 +95,14 @@ class PathIntegrator final : public Integrator {
       if (!obj.material) break;
       TextureContext tc{hit.p, hit.uv};
       const Material& mat = *obj.material;
-      if (mat.is_unlit()) {  // its own radiance only: found by this path, never light-sampled, so no MIS
+      if (obj.traits.unlit) {  // its own radiance only: found by this path, never light-sampled, so no MIS
         L += beta * mat.unlit_radiance(tc, w);
         break;
       }
       if (bounces == max_depth_) {
         // No scattering left, but a cut-out's holes still pass the ray on (the last vertex's shadow
         // ray crossed them, and MIS counts on this path for the rest of the light behind them).
-        float pass = mat.may_pass_through() ? mat.pass_through(tc, w) : 0.f;
+        float pass = obj.traits.may_pass_through ? mat.pass_through(tc, w) : 0.f;
         if (pass == 0 || !pass_on(hit)) break;
         beta *= pass;
         continue;
@@ -115,7 +115,7 @@ class PathIntegrator final : public Integrator {
       if (wo.z == 0) break;
 
       // Next-event estimation.
-      if (!mat.is_delta() && scene.sampled_lights > 0) {
+      if (!obj.traits.delta && scene.sampled_lights > 0) {
         // A light choice takes its own dimension only when there is a choice: remapping the light
         // sample's coordinate instead would spend its bits on the choice (and a mesh light spends
         // more on its triangle).
@@ -145,7 +145,7 @@ class PathIntegrator final : public Integrator {
 
       // Continue the path by BSDF sampling.
       float uc = 0.5f;
-      if (mat.uses_lobe_choice())
+      if (obj.traits.lobe_choice)
         uc = sampler.get_1d();
       else
         sampler.skip(1);

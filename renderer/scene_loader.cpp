@@ -321,7 +321,11 @@ std::unique_ptr<Scene> load_scene_json(json j, const std::string& file) {
       ep.check_unused();
     }
     if (!o.material && !o.emission) op.fail("needs a material or an emission (or both)");
-    if (o.material && o.material->may_pass_through()) scene->any_pass_through = true;
+    if (o.material) {
+      const Material& m = *o.material;
+      o.traits = {m.is_unlit(), m.is_delta(), m.uses_lobe_choice(), m.may_pass_through()};
+      if (o.traits.may_pass_through) scene->any_pass_through = true;
+    }
     op.check_unused();
     scene->objects.push_back(std::move(o));
   }

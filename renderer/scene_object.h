@@ -19,6 +19,11 @@ struct SceneObject {
   bool instanced = false;
   Motion motion;
   MaterialPtr material;  // null: the object only emits (black surface)
+  // The material's constant properties, asked once at load: a path asks them at every vertex,
+  // and a virtual call there costs more than the load of a flag.
+  struct MaterialTraits {
+    bool unlit = false, delta = false, lobe_choice = true, may_pass_through = false;
+  } traits;
   SpectrumPtr emission;  // emitted radiance, null if none
   bool two_sided_emission = false;
   int light = -1;        // index into Scene::lights if emissive

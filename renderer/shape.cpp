@@ -18,7 +18,15 @@ RTCGeometry TriangleMesh::make_geometry(RTCDevice device) const {
                                                     3 * sizeof(uint32_t), indices.size() / 3);
   std::memcpy(ib, indices.data(), indices.size() * sizeof(uint32_t));
   rtcCommitGeometry(g);
+  face_normals_.resize(indices.size() / 3);
+  for (size_t k = 0; k < face_normals_.size(); ++k) face_normals_[k] = face_normal(int(k));
   return g;
+}
+
+Vec3 TriangleMesh::face_normal(int prim) const {
+  const Vec3 &p0 = positions[indices[3 * prim]], &p1 = positions[indices[3 * prim + 1]],
+             &p2 = positions[indices[3 * prim + 2]];
+  return normalize(cross(p1 - p0, p2 - p0));
 }
 
 LocalHit TriangleMesh::hit_data(Vec3 o, Vec3 d, float t, int prim, float u, float v) const {
@@ -27,7 +35,7 @@ LocalHit TriangleMesh::hit_data(Vec3 o, Vec3 d, float t, int prim, float u, floa
   LocalHit h;
   float w = 1 - u - v;
   h.p = p0 * w + p1 * u + p2 * v;  // barycentric position is more accurate than o + t d
-  h.ng = normalize(cross(p1 - p0, p2 - p0));
+  h.ng = size_t(prim) < face_normals_.size() ? face_normals_[prim] : face_normal(prim);
   if (!normals.empty()) {
     Vec3 n = normals[i0] * w + normals[i1] * u + normals[i2] * v;
     float l = length(n);
@@ -41,6 +49,7 @@ LocalHit TriangleMesh::hit_data(Vec3 o, Vec3 d, float t, int prim, float u, floa
 
 std::shared_ptr<Shape> TriangleMesh::transformed(const Affine& xf) const {
   auto m = std::make_shared<TriangleMesh>(*this);
+  m->face_normals_.clear();  // the copy's positions move: its own build fills them again
   for (auto& p : m->positions) p = xf.point(p);
   for (auto& n : m->normals) n = normalize(xf.normal(n));
   if (xf.determinant3() < 0) {

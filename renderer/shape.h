@@ -52,6 +52,9 @@ struct TriangleMesh final : Shape {
   std::vector<uint32_t> indices;         // three per triangle
 
   std::string type() const override { return "mesh"; }
+  // Also fills face_normals_: a hit's geometric normal is read, not recomputed (a cross product
+  // and a square root at every hit). Positions are final by then: Embree holds its own copy.
+  // Builds run on one thread, before any ray is traced.
   RTCGeometry make_geometry(RTCDevice device) const override;
   LocalHit hit_data(Vec3 o, Vec3 d, float t, int prim, float u, float v) const override;
   std::shared_ptr<Shape> transformed(const Affine& xf) const override;
@@ -60,6 +63,10 @@ struct TriangleMesh final : Shape {
   float primitive_area(int prim) const override;
   ShapeSample sample_primitive(int prim, Vec2 u) const override;
   std::pair<Vec3, float> bounding_sphere() const override;
+
+ private:
+  Vec3 face_normal(int prim) const;
+  mutable std::vector<Vec3> face_normals_;  // one per triangle, or empty before make_geometry
 };
 
 struct Sphere final : Shape {
