@@ -3,6 +3,7 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -39,6 +40,17 @@ __m128 table_lookup4(const float* t, __m128 lambda) {
   const __m128 v = _mm_add_ps(_mm_mul_ps(_mm_sub_ps(_mm_set1_ps(1.f), a), t0), _mm_mul_ps(a, t1));
   return _mm_and_ps(inside, v);
 }
+
+// The three CMFs interleaved, one row {x̄, ȳ, z̄, 0} per nanometre: to_xyz reads a wavelength's two
+// rows with two 16-byte loads, where three separate tables took six gathers.
+struct alignas(16) CieRow {
+  float x, y, z, pad;
+};
+const std::array<CieRow, kCieSamples> kCieRows = [] {
+  std::array<CieRow, kCieSamples> rows{};
+  for (int i = 0; i < kCieSamples; ++i) rows[i] = {kCieX[i], kCieY[i], kCieZ[i], 0.f};
+  return rows;
+}();
 
 // ∫ g(λ) ȳ(λ) dλ by the trapezoid rule on the 1 nm nodes of the CMF table.
 template <class G>
@@ -261,16 +273,34 @@ Vec3 to_xyz(const SampledSpectrum& L, const SampledWavelengths& w) {
   // (pdf 0) contributing nothing.
   const __m128 lambda = _mm_loadu_ps(w.lambda.data()), pdf = _mm_loadu_ps(w.pdf.data());
   const __m128 live = _mm_cmp_ps(pdf, _mm_setzero_ps(), _CMP_NEQ_UQ);
-  const __m128 v = _mm_and_ps(live, _mm_div_ps(_mm_loadu_ps(L.v.data()), pdf));
-  auto sum = [](__m128 x) {
-    x = _mm_add_ps(x, _mm_movehl_ps(x, x));
-    return _mm_cvtss_f32(_mm_add_ss(x, _mm_shuffle_ps(x, x, 1)));
+  const __m128 v = _mm_and_ps(live, _mm_div_ps(L.v, pdf));
+  // table_lookup4's index and weight, then each wavelength's interpolated row {x̄, ȳ, z̄} times its
+  // value, summed in the order of a horizontal sum ((0 + 2) + (1 + 3)).
+  const __m128 f = _mm_sub_ps(lambda, _mm_set1_ps(kLambdaMin));
+  const __m128 inside = _mm_and_ps(_mm_cmp_ps(f, _mm_setzero_ps(), _CMP_GE_OQ), _mm_cmp_ps(f, _mm_set1_ps(float(kCieSamples - 1)), _CMP_LE_OQ));
+  const __m128 fc = _mm_and_ps(inside, f);
+  const __m128i i = _mm_min_epi32(_mm_cvttps_epi32(fc), _mm_set1_epi32(kCieSamples - 2));
+  const __m128 a = _mm_sub_ps(fc, _mm_cvtepi32_ps(i));
+  alignas(16) int idx[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(idx), i);
+  auto term = [&](auto lane) {
+    constexpr int l = decltype(lane)::value;
+    const float* row = &kCieRows[idx[l]].x;
+    const __m128 al = _mm_shuffle_ps(a, a, _MM_SHUFFLE(l, l, l, l));
+    // The interpolation fused as table_lookup4's compiles (a·t1 + (1 − a)·t0 in one FMA), and the
+    // product kept out of an FMA with the sum below: to_xyz rounds as the three lookups did.
+    const __m128 r = _mm_fmadd_ps(al, _mm_load_ps(row + 4), _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(1.f), al), _mm_load_ps(row)));
+    const __m128 in = _mm_shuffle_ps(inside, inside, _MM_SHUFFLE(l, l, l, l));  // 0 outside the table
+    __m128 p = _mm_mul_ps(_mm_shuffle_ps(v, v, _MM_SHUFFLE(l, l, l, l)), _mm_and_ps(in, r));
+    asm("" : "+x"(p));
+    return p;
   };
-  const float X = sum(_mm_mul_ps(v, table_lookup4<kCieSamples, 1>(kCieX, lambda)));
-  const float Y = sum(_mm_mul_ps(v, table_lookup4<kCieSamples, 1>(kCieY, lambda)));
-  const float Z = sum(_mm_mul_ps(v, table_lookup4<kCieSamples, 1>(kCieZ, lambda)));
+  const __m128 xyz = _mm_add_ps(_mm_add_ps(term(std::integral_constant<int, 0>{}), term(std::integral_constant<int, 2>{})),
+                                _mm_add_ps(term(std::integral_constant<int, 1>{}), term(std::integral_constant<int, 3>{})));
   static const float norm = float(1.0 / (kNumWavelengths * cie_y_integral()));
-  return {X * norm, Y * norm, Z * norm};
+  alignas(16) float out[4];
+  _mm_store_ps(out, _mm_mul_ps(xyz, _mm_set1_ps(norm)));
+  return {out[0], out[1], out[2]};
 }
 
 }  // namespace sweep

@@ -1,6 +1,8 @@
 // Spectral quantities carried by a path: hero-wavelength sampling (Wilkie et al. 2014) with four
 // wavelengths a path over 360-830 nm, and the spectra materials and emitters are made of.
 #pragma once
+#include <immintrin.h>
+
 #include <array>
 #include <cmath>
 #include <memory>
@@ -17,46 +19,54 @@ constexpr int kNumWavelengths = 4;
 // ∫ ȳ(λ) dλ over the embedded CIE table (1 nm steps), computed at start-up.
 double cie_y_integral();
 
+static_assert(kNumWavelengths == 4, "SampledSpectrum holds the wavelengths' values in one __m128");
 struct SampledSpectrum {
-  std::array<float, kNumWavelengths> v{};
+  // The four values in one SSE register. A struct of four floats is passed and returned as two
+  // 8-byte halves (the x86-64 ABI), which the caller joins again through memory: a store-forwarding
+  // stall at the return of every virtual eval(), sample() and emitted() on the path.
+  __m128 v = _mm_setzero_ps();
   SampledSpectrum() = default;
-  explicit SampledSpectrum(float c) { v.fill(c); }
-  float& operator[](int i) { return v[i]; }
-  float operator[](int i) const { return v[i]; }
-#define SWEEP_SPEC_OP(op)                                                                   \
-  SampledSpectrum operator op(const SampledSpectrum& o) const {                             \
-    SampledSpectrum r;                                                                      \
-    for (int i = 0; i < kNumWavelengths; ++i) r.v[i] = v[i] op o.v[i];                      \
-    return r;                                                                               \
-  }                                                                                         \
-  SampledSpectrum& operator op##=(const SampledSpectrum& o) {                               \
-    for (int i = 0; i < kNumWavelengths; ++i) v[i] op## = o.v[i];                           \
-    return *this;                                                                           \
+  explicit SampledSpectrum(float c) : v(_mm_set1_ps(c)) {}
+  // An element through a float pointer into the vector (vector types alias their element type).
+  float& operator[](int i) { return reinterpret_cast<float*>(&v)[i]; }
+  float operator[](int i) const { return reinterpret_cast<const float*>(&v)[i]; }
+#define SWEEP_SPEC_OP(op, intrinsic)                                 \
+  SampledSpectrum operator op(const SampledSpectrum& o) const {      \
+    SampledSpectrum r;                                               \
+    r.v = intrinsic(v, o.v);                                         \
+    return r;                                                        \
+  }                                                                  \
+  SampledSpectrum& operator op##=(const SampledSpectrum& o) {        \
+    v = intrinsic(v, o.v);                                           \
+    return *this;                                                    \
   }
-  SWEEP_SPEC_OP(+)
-  SWEEP_SPEC_OP(-)
-  SWEEP_SPEC_OP(*)
+  SWEEP_SPEC_OP(+, _mm_add_ps)
+  SWEEP_SPEC_OP(-, _mm_sub_ps)
+  SWEEP_SPEC_OP(*, _mm_mul_ps)
 #undef SWEEP_SPEC_OP
   SampledSpectrum operator*(float s) const {
     SampledSpectrum r;
-    for (int i = 0; i < kNumWavelengths; ++i) r.v[i] = v[i] * s;
+    r.v = _mm_mul_ps(v, _mm_set1_ps(s));
     return r;
   }
   SampledSpectrum& operator*=(float s) {
-    for (auto& x : v) x *= s;
+    v = _mm_mul_ps(v, _mm_set1_ps(s));
     return *this;
   }
-  // Division that maps 0/0 to 0 (a terminated wavelength has zero pdf and zero value).
+  // Division that maps 0/0 to 0 (a terminated wavelength has zero pdf and zero value): the
+  // quotient where the divisor is not 0 (a NaN divisor too, as `o != 0` says), else 0.
   SampledSpectrum safe_div(const SampledSpectrum& o) const {
     SampledSpectrum r;
-    for (int i = 0; i < kNumWavelengths; ++i) r.v[i] = o.v[i] != 0 ? v[i] / o.v[i] : 0.f;
+    r.v = _mm_and_ps(_mm_cmp_ps(o.v, _mm_setzero_ps(), _CMP_NEQ_UQ), _mm_div_ps(v, o.v));
     return r;
   }
-  float max() const { return std::max({v[0], v[1], v[2], v[3]}); }
-  float average() const { return (v[0] + v[1] + v[2] + v[3]) / kNumWavelengths; }
-  bool is_black() const { return v[0] == 0 && v[1] == 0 && v[2] == 0 && v[3] == 0; }
+  float max() const { return std::max({(*this)[0], (*this)[1], (*this)[2], (*this)[3]}); }
+  float average() const { return ((*this)[0] + (*this)[1] + (*this)[2] + (*this)[3]) / kNumWavelengths; }
+  bool is_black() const { return _mm_movemask_ps(_mm_cmp_ps(v, _mm_setzero_ps(), _CMP_EQ_OQ)) == 0xF; }
   bool is_finite() const {
-    return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) && std::isfinite(v[3]);
+    // |x| < ∞ is false for ±∞ and NaN alike.
+    const __m128 abs = _mm_andnot_ps(_mm_set1_ps(-0.f), v);
+    return _mm_movemask_ps(_mm_cmp_ps(abs, _mm_set1_ps(std::numeric_limits<float>::infinity()), _CMP_LT_OQ)) == 0xF;
   }
 };
 inline SampledSpectrum operator*(float s, const SampledSpectrum& a) { return a * s; }
