@@ -287,8 +287,9 @@ Vec3 to_xyz(const SampledSpectrum& L, const SampledWavelengths& w) {
     constexpr int l = decltype(lane)::value;
     const float* row = &kCieRows[idx[l]].x;
     const __m128 al = _mm_shuffle_ps(a, a, _MM_SHUFFLE(l, l, l, l));
-    // The interpolation fused as table_lookup4's compiles (a·t1 + (1 − a)·t0 in one FMA), and the
-    // product kept out of an FMA with the sum below: to_xyz rounds as the three lookups did.
+    // The interpolation fused as GCC compiles table_lookup4's (a·t1 + (1 − a)·t0 in one FMA), and
+    // the product kept out of an FMA with the sum below: under GCC to_xyz rounds as the three
+    // lookups did (clang, which did not fuse them, now differs in the last bit).
     const __m128 r = _mm_fmadd_ps(al, _mm_load_ps(row + 4), _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(1.f), al), _mm_load_ps(row)));
     const __m128 in = _mm_shuffle_ps(inside, inside, _MM_SHUFFLE(l, l, l, l));  // 0 outside the table
     __m128 p = _mm_mul_ps(_mm_shuffle_ps(v, v, _MM_SHUFFLE(l, l, l, l)), _mm_and_ps(in, r));

@@ -23,7 +23,9 @@ static_assert(kNumWavelengths == 4, "SampledSpectrum holds the wavelengths' valu
 struct SampledSpectrum {
   // The four values in one SSE register. A struct of four floats is passed and returned as two
   // 8-byte halves (the x86-64 ABI), which the caller joins again through memory: a store-forwarding
-  // stall at the return of every virtual eval(), sample() and emitted() on the path.
+  // stall at the return of every virtual eval(), sample() and emitted() on the path. SSE1
+  // intrinsics only: plugins include this header, built with whatever flags they choose (the
+  // install test builds one without -mavx2).
   __m128 v = _mm_setzero_ps();
   SampledSpectrum() = default;
   explicit SampledSpectrum(float c) : v(_mm_set1_ps(c)) {}
@@ -57,16 +59,16 @@ struct SampledSpectrum {
   // quotient where the divisor is not 0 (a NaN divisor too, as `o != 0` says), else 0.
   SampledSpectrum safe_div(const SampledSpectrum& o) const {
     SampledSpectrum r;
-    r.v = _mm_and_ps(_mm_cmp_ps(o.v, _mm_setzero_ps(), _CMP_NEQ_UQ), _mm_div_ps(v, o.v));
+    r.v = _mm_and_ps(_mm_cmpneq_ps(o.v, _mm_setzero_ps()), _mm_div_ps(v, o.v));
     return r;
   }
   float max() const { return std::max({(*this)[0], (*this)[1], (*this)[2], (*this)[3]}); }
   float average() const { return ((*this)[0] + (*this)[1] + (*this)[2] + (*this)[3]) / kNumWavelengths; }
-  bool is_black() const { return _mm_movemask_ps(_mm_cmp_ps(v, _mm_setzero_ps(), _CMP_EQ_OQ)) == 0xF; }
+  bool is_black() const { return _mm_movemask_ps(_mm_cmpeq_ps(v, _mm_setzero_ps())) == 0xF; }
   bool is_finite() const {
     // |x| < ∞ is false for ±∞ and NaN alike.
     const __m128 abs = _mm_andnot_ps(_mm_set1_ps(-0.f), v);
-    return _mm_movemask_ps(_mm_cmp_ps(abs, _mm_set1_ps(std::numeric_limits<float>::infinity()), _CMP_LT_OQ)) == 0xF;
+    return _mm_movemask_ps(_mm_cmplt_ps(abs, _mm_set1_ps(std::numeric_limits<float>::infinity()))) == 0xF;
   }
 };
 inline SampledSpectrum operator*(float s, const SampledSpectrum& a) { return a * s; }

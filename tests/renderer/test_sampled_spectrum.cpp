@@ -57,6 +57,22 @@ TEST_CASE("SampledSpectrum arithmetic equals the scalar operations lane by lane"
   }
 }
 
+TEST_CASE("SampledSpectrum arithmetic on 0, -0, infinities and NaN equals the scalar operations", "[spectrum]") {
+  const float special[] = {0.f, -0.f, kInf, -kInf, kNaN, 1.f, -2.5f, 1e-45f};
+  for (float a : special)
+    for (float b : special)
+      for (int lane = 0; lane < 4; ++lane) {
+        SampledSpectrum x(1.f), y(3.f);
+        x[lane] = a, y[lane] = b;
+        CHECK(same_bits((x + y)[lane], a + b));
+        CHECK(same_bits((x - y)[lane], a - b));
+        CHECK(same_bits((x * y)[lane], a * b));
+        CHECK(same_bits((x * b)[lane], a * b));
+        CHECK(same_bits(x.safe_div(y)[lane], b != 0 ? a / b : 0.f));
+        CHECK(same_bits((x + y)[(lane + 1) % 4], 4.f));  // the other lanes untouched
+      }
+}
+
 TEST_CASE("SampledSpectrum tests see 0, -0, infinities and NaN in every lane", "[spectrum]") {
   CHECK(SampledSpectrum(0.f).is_black());
   CHECK(SampledSpectrum().is_black());
@@ -65,10 +81,12 @@ TEST_CASE("SampledSpectrum tests see 0, -0, infinities and NaN in every lane", "
   CHECK(spec(-3e38f, 3e38f, 0, -0.f).is_finite());
   for (int lane = 0; lane < 4; ++lane) {
     for (float bad : {kInf, -kInf, kNaN}) {
-      SampledSpectrum s(0.5f);
+      SampledSpectrum s(0.5f), z(0.f);  // the other lanes finite; or black, so that only `bad` decides
       s[lane] = bad;
+      z[lane] = bad;
       CHECK_FALSE(s.is_finite());
-      CHECK_FALSE(s.is_black());
+      CHECK_FALSE(z.is_finite());
+      CHECK_FALSE(z.is_black());  // NaN is not 0: an unordered compare would call it black
     }
     SampledSpectrum tiny(0.f);
     tiny[lane] = 1e-45f;  // the smallest denormal is not black
@@ -79,6 +97,9 @@ TEST_CASE("SampledSpectrum tests see 0, -0, infinities and NaN in every lane", "
     SampledSpectrum q = num.safe_div(den);
     CHECK(q[lane] == 0);
     CHECK(q[(lane + 1) % 4] == 0.5f);
+    den[lane] = -0.f;  // -0 == 0: also 0, not -inf
+    CHECK(num.safe_div(den)[lane] == 0);
+    CHECK_FALSE(std::signbit(num.safe_div(den)[lane]));
     den[lane] = kNaN;
     CHECK(std::isnan(num.safe_div(den)[lane]));
     SampledSpectrum zero(0.f);
@@ -96,19 +117,21 @@ TEST_CASE("to_xyz equals the scalar CMF lookups summed over the wavelengths", "[
     if (k == 1) w.lambda = {360.f, 830.f, 359.99f, 830.01f};  // the table's ends and just outside
     if (k == 1) w.pdf = {0.01f, 0.01f, 0.01f, 0.01f};
     SampledSpectrum L = spec(rng.next_float(), rng.next_float() * 5, rng.next_float(), rng.next_float() * 0.1f);
-    double X = 0, Y = 0, Z = 0;
+    double X = 0, Y = 0, Z = 0, aX = 0, aY = 0, aZ = 0;  // the sums, and the sums of |terms|
     for (int i = 0; i < 4; ++i) {
       if (w.pdf[i] == 0) continue;
       const double v = double(L[i]) / w.pdf[i];
-      X += v * cie_x(w.lambda[i]), Y += v * cie_y(w.lambda[i]), Z += v * cie_z(w.lambda[i]);
+      const double x = v * cie_x(w.lambda[i]), y = v * cie_y(w.lambda[i]), z = v * cie_z(w.lambda[i]);
+      X += x, Y += y, Z += z, aX += std::abs(x), aY += std::abs(y), aZ += std::abs(z);
     }
     const Vec3 xyz = to_xyz(L, w);
-    // Float sums of four terms against double ones: a few float ulps of the largest term.
-    auto close = [](double got, double want, double scale) { return std::abs(got - want) <= 4e-7 * scale + 1e-30; };
-    const double scale = norm * (std::abs(X) + std::abs(Y) + std::abs(Z) + 1e-20);
-    CHECK(close(xyz.x, X * norm, scale));
-    CHECK(close(xyz.y, Y * norm, scale));
-    CHECK(close(xyz.z, Z * norm, scale));
+    // Float against double, each component on its own: the quotient, the interpolation, the
+    // product and three additions each round once (~2^-24 relative a step), so 8 float ulps of
+    // the component's sum of |terms| bounds them; a wrong row, weight or lane is far outside.
+    auto close = [](double got, double want, double abs_sum) { return std::abs(got - want) <= 8 * 0x1p-24 * abs_sum; };
+    CHECK(close(xyz.x, X * norm, aX * norm));
+    CHECK(close(xyz.y, Y * norm, aY * norm));
+    CHECK(close(xyz.z, Z * norm, aZ * norm));
   }
 }
 
