@@ -9,7 +9,12 @@
 # when it loads (so no registration is dropped by a linker), and out-of-tree plugins link against
 # the very same library, so they register into the same registries (find_package(Sweep)).
 cmake_minimum_required(VERSION 3.25)
-project(sweep VERSION 0.1.0 LANGUAGES CXX)
+# The minor version counts plugin-ABI changes while the major is 0: 0.2 is SampledSpectrum in one
+# __m128 (returned in one register) and the layouts that follow from it. The library's SOVERSION
+# and the package's compatibility follow it, so a plugin built for 0.1 cannot load into 0.2 and
+# return values through the old ABI: its loader finds no libsweep.so.0 (or loads that old core,
+# whose registries this one does not read), a one-line error either way.
+project(sweep VERSION 0.2.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -100,7 +105,7 @@ file(GLOB_RECURSE SWEEP_CORE_SOURCES CONFIGURE_DEPENDS
 list(FILTER SWEEP_CORE_SOURCES EXCLUDE REGEX "/renderer/tools/|/renderer/oiio/")
 add_library(sweep_core SHARED ${SWEEP_CORE_SOURCES} ${SPECTRAL_TABLES_CPP} ${EMBEDDED_DATA_CPP})
 add_library(Sweep::core ALIAS sweep_core)
-set_target_properties(sweep_core PROPERTIES OUTPUT_NAME sweep VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+set_target_properties(sweep_core PROPERTIES OUTPUT_NAME sweep VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
   EXPORT_NAME core LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_include_directories(sweep_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sweep>)
@@ -155,7 +160,7 @@ install(EXPORT SweepTargets NAMESPACE Sweep:: DESTINATION ${CMAKE_INSTALL_LIBDIR
 include(CMakePackageConfigHelpers)
 configure_package_config_file(scripts/cmake/SweepConfig.cmake.in ${CMAKE_BINARY_DIR}/SweepConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Sweep)
-write_basic_package_version_file(${CMAKE_BINARY_DIR}/SweepConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/SweepConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/SweepConfig.cmake ${CMAKE_BINARY_DIR}/SweepConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Sweep)
 

@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 #include <elf.h>
+#include <link.h>
 #include <fcntl.h>
 #include <dirent.h>
 #include <pthread.h>
@@ -83,6 +84,32 @@ std::string elf_layout_problem(const std::string& path) {
              std::to_string(size) + ")";
   }
   return "";
+}
+
+// Another Sweep core in the process, or "": a plugin built for another version (0.1's needs
+// libsweep.so.0, 0.2's libsweep.so.0.2) that found its old core still installed beside it. Its code
+// binds to this core's registries through the global symbol scope, but passes spectra and hits
+// through the old layout, so it would load and return garbage. Compared by file: this core is the
+// object that holds registration_count().
+std::string foreign_core() {
+  Dl_info self{};
+  if (!dladdr(reinterpret_cast<void*>(&registration_count), &self) || !self.dli_fname) return "";
+  std::error_code ec;
+  struct Search {
+    fs::path own;
+    std::string found;
+  } search{fs::canonical(self.dli_fname, ec), ""};
+  if (ec) return "";
+  dl_iterate_phdr([](dl_phdr_info* info, size_t, void* data) -> int {
+    auto& s = *static_cast<Search*>(data);
+    if (!info->dlpi_name || fs::path(info->dlpi_name).filename().string().rfind("libsweep.so", 0) != 0) return 0;
+    std::error_code e;
+    const fs::path canon = fs::canonical(info->dlpi_name, e);
+    if (!e && canon == s.own) return 0;
+    s.found = info->dlpi_name;
+    return 1;
+  }, &search);
+  return search.found;
 }
 
 // True in a trial child (below): a plugin its static initialisers load is opened directly there,
@@ -211,7 +238,10 @@ void load_plugin(const std::string& name_or_path, const std::string& base_dir, c
     throw InputError(context + ": cannot load plugin " + p.string() + ": " + msg);
   }
   std::string error;
-  if (!registration_conflicts().empty())
+  if (std::string other = foreign_core(); !other.empty())
+    error = "plugin " + p.string() + " was built against another Sweep core (" + other + " is loaded with it; this is Sweep " +
+            SWEEP_VERSION + "): rebuild it against this one";
+  else if (!registration_conflicts().empty())
     error = "plugin " + p.string() + " registers " + registration_conflicts().front() + ", a name that already exists";
   else if (registration_count() == before)
     error = "plugin " + p.string() + " registers nothing (is it linked against Sweep::core, with default symbol visibility?)";

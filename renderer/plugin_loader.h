@@ -8,8 +8,10 @@
 // (colon-separated). Loading the same file twice is a no-op.
 //
 // Errors (InputError, one line, naming `context`): a file that is missing or not a loadable
-// library, a name found in no folder, and a plugin that registers a name that already exists
-// (Registry::add refuses to replace a registration and records the conflict).
+// library, a name found in no folder, a plugin that registers a name that already exists
+// (Registry::add refuses to replace a registration and records the conflict), and one that brings
+// another Sweep core with it (a plugin built for another version, whose plugin ABI differs: the
+// minor version counts ABI changes while the major is 0).
 #pragma once
 #include <string>
 

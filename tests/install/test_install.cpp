@@ -7,7 +7,8 @@
 // - examples/plugins/ring_bokeh builds against the installed package (find_package(Sweep)), loads
 //   through --plugin, a scene's "plugins" and SWEEP_PLUGIN_PATH, passes the chi-square test of the
 //   bokeh checks, and renders; a broken plugin and a duplicate registration are one-line exit-2
-//   errors.
+//   errors; a material plugin builds with the package's flags alone and loads, and the same one
+//   linked with another Sweep core beside it is a one-line exit-2 error.
 #include <catch2/catch.hpp>
 
 #include <sys/wait.h>
@@ -194,6 +195,57 @@ TEST_CASE("install: an external ring-bokeh plugin builds against the package, pa
   }
   auto dup = sh(sweep + " psf --plugin '" + lib + "' --plugin '" + dir + "/libring_again.so' --size 9 -o '" + dir + "/never.exr'");
   CHECK(dup.out.find("registers bokeh \"ring\", a name that already exists") != std::string::npos);
+
+  // A material plugin: the spectral headers (SampledSpectrum's SSE operators) compile with the
+  // package's flags alone, no -mavx2. And the same plugin linked with another Sweep core beside it
+  // (a stand-in for a plugin built for 0.1, whose libsweep.so.0 is still installed) is refused:
+  // its code would reach this core's registries through another ABI.
+  const std::string mat = dir + "/grey_material";
+  fs::create_directories(mat);
+  std::ofstream(mat + "/grey.cpp") << R"(#include "renderer/base/material.h"
+namespace {
+class Grey final : public sweep::Material {
+ public:
+  sweep::SampledSpectrum eval(const sweep::TextureContext&, sweep::Vec3 wo, sweep::Vec3 wi, const sweep::SampledWavelengths& w) const override {
+    sweep::SampledSpectrum f(0.5f / 3.14159265f);
+    f = f.safe_div(w.pdf_spectrum()) * w.pdf_spectrum() + sweep::SampledSpectrum(0.f) - sweep::SampledSpectrum(0.f);
+    return wo.z * wi.z > 0 && f.is_finite() && !f.is_black() ? f : sweep::SampledSpectrum(0.f);
+  }
+  float pdf(const sweep::TextureContext&, sweep::Vec3, sweep::Vec3, const sweep::SampledWavelengths&) const override { return 0; }
+  std::optional<sweep::BsdfSample> sample(const sweep::TextureContext&, sweep::Vec3, float, sweep::Vec2, sweep::SampledWavelengths&) const override {
+    return std::nullopt;
+  }
+};
+sweep::MaterialRegistry::Registration reg("grey_test", [](sweep::Params&) -> std::unique_ptr<sweep::Material> { return std::make_unique<Grey>(); });
+}  // namespace
+)";
+  std::ofstream(mat + "/old_core.cpp") << "int sweep_stand_in_for_an_old_core = 1;\n";
+  std::ofstream(mat + "/CMakeLists.txt") << R"(cmake_minimum_required(VERSION 3.25)
+project(grey_material LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+find_package(Sweep 0.2 REQUIRED)
+add_library(grey_material MODULE grey.cpp)
+target_link_libraries(grey_material PRIVATE Sweep::core)
+add_library(old_core SHARED old_core.cpp)
+set_target_properties(old_core PROPERTIES OUTPUT_NAME sweep VERSION 0.1.0 SOVERSION 0 LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/old)
+add_library(grey_material_old MODULE grey.cpp)
+target_link_options(grey_material_old PRIVATE -Wl,--no-as-needed)
+target_link_libraries(grey_material_old PRIVATE old_core Sweep::core)
+)";
+  auto mb = sh("cmake -S '" + mat + "' -B '" + mat + "/build' -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH='" + prefix +
+               "' && cmake --build '" + mat + "/build'");
+  INFO(mb.out);
+  REQUIRE(mb.code == 0);
+  auto grey = sh(sweep + " psf --plugin '" + mat + "/build/libgrey_material.so' --bokeh disc --size 9 -o '" + dir + "/grey_psf.exr'");
+  INFO(grey.out);
+  CHECK(grey.code == 0);
+  auto old = sh(sweep + " psf --plugin '" + mat + "/build/libgrey_material_old.so' --bokeh disc --size 9 -o '" + dir + "/never.exr'");
+  INFO(old.out);
+  CHECK(old.code == 2);
+  CHECK(std::count(old.out.begin(), old.out.end(), '\n') == 1);
+  CHECK(old.out.find("was built against another Sweep core (") != std::string::npos);
+  CHECK(old.out.find("libsweep.so.0 is loaded with it") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/never.exr"));
   fs::remove_all(dir);
 }
 

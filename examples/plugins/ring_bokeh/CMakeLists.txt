@@ -6,6 +6,6 @@ cmake_minimum_required(VERSION 3.25)
 project(ring_bokeh LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
-find_package(Sweep 0 REQUIRED)
+find_package(Sweep 0.2 REQUIRED)  # 0.x: each minor version is a new plugin ABI
 add_library(ring_bokeh MODULE ring_bokeh.cpp)
 target_link_libraries(ring_bokeh PRIVATE Sweep::core)
