@@ -11,10 +11,18 @@
 cmake_minimum_required(VERSION 3.25)
 # The minor version counts plugin-ABI changes while the major is 0: 0.2 is SampledSpectrum in one
 # __m128 (returned in one register) and the layouts that follow from it. The library's SOVERSION
-# and the package's compatibility follow it, so a plugin built for 0.1 cannot load into 0.2 and
-# return values through the old ABI: its loader finds no libsweep.so.0 (or loads that old core,
-# whose registries this one does not read), a one-line error either way.
+# and the package's compatibility follow it (SWEEP_SOVERSION below), so a plugin built for 0.1
+# needs libsweep.so.0, and the plugin loader refuses a plugin that needs another libsweep.so than
+# this one (renderer/plugin_loader.cpp): it would bind to this core's registries and pass values
+# through the old layout.
 project(sweep VERSION 0.2.0 LANGUAGES CXX)
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(SWEEP_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  set(SWEEP_PACKAGE_COMPATIBILITY SameMinorVersion)
+else()
+  set(SWEEP_SOVERSION ${PROJECT_VERSION_MAJOR})
+  set(SWEEP_PACKAGE_COMPATIBILITY SameMajorVersion)
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -105,11 +113,11 @@ file(GLOB_RECURSE SWEEP_CORE_SOURCES CONFIGURE_DEPENDS
 list(FILTER SWEEP_CORE_SOURCES EXCLUDE REGEX "/renderer/tools/|/renderer/oiio/")
 add_library(sweep_core SHARED ${SWEEP_CORE_SOURCES} ${SPECTRAL_TABLES_CPP} ${EMBEDDED_DATA_CPP})
 add_library(Sweep::core ALIAS sweep_core)
-set_target_properties(sweep_core PROPERTIES OUTPUT_NAME sweep VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+set_target_properties(sweep_core PROPERTIES OUTPUT_NAME sweep VERSION ${PROJECT_VERSION} SOVERSION ${SWEEP_SOVERSION}
   EXPORT_NAME core LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_include_directories(sweep_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sweep>)
-target_compile_definitions(sweep_core PUBLIC SWEEP_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(sweep_core PUBLIC SWEEP_VERSION="${PROJECT_VERSION}" PRIVATE SWEEP_SONAME="libsweep.so.${SWEEP_SOVERSION}")
 # The data folder relative to the library folder ("../share/sweep", or "../../share/sweep" for a
 # multi-arch libdir): relative, so the install stays relocatable.
 file(RELATIVE_PATH SWEEP_LIB_TO_DATA /${CMAKE_INSTALL_LIBDIR} /${CMAKE_INSTALL_DATADIR}/sweep)
@@ -160,7 +168,7 @@ install(EXPORT SweepTargets NAMESPACE Sweep:: DESTINATION ${CMAKE_INSTALL_LIBDIR
 include(CMakePackageConfigHelpers)
 configure_package_config_file(scripts/cmake/SweepConfig.cmake.in ${CMAKE_BINARY_DIR}/SweepConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Sweep)
-write_basic_package_version_file(${CMAKE_BINARY_DIR}/SweepConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/SweepConfigVersion.cmake COMPATIBILITY ${SWEEP_PACKAGE_COMPATIBILITY})
 install(FILES ${CMAKE_BINARY_DIR}/SweepConfig.cmake ${CMAKE_BINARY_DIR}/SweepConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Sweep)
 

@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -22,6 +23,7 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <vector>
 
 #include "renderer/error.h"
 #include "renderer/registry.h"
@@ -86,30 +88,82 @@ std::string elf_layout_problem(const std::string& path) {
   return "";
 }
 
-// Another Sweep core in the process, or "": a plugin built for another version (0.1's needs
-// libsweep.so.0, 0.2's libsweep.so.0.2) that found its old core still installed beside it. Its code
-// binds to this core's registries through the global symbol scope, but passes spectra and hits
-// through the old layout, so it would load and return garbage. Compared by file: this core is the
-// object that holds registration_count().
-std::string foreign_core() {
+// The libraries an ELF file names as DT_NEEDED (its direct dependencies), read from the file
+// without loading it; empty if it is not a 64-bit little-endian ELF or the entries cannot be read.
+// Every offset and size comes from the file and is checked against its size before use.
+std::vector<std::string> needed_libraries(const std::string& path) {
+  std::vector<std::string> out;
+  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return out;
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st{};
+  if (::fstat(fd, &st) != 0) return out;
+  const uint64_t size = uint64_t(st.st_size);
+  Elf64_Ehdr eh{};
+  if (::pread(fd, &eh, sizeof eh, 0) != ssize_t(sizeof eh) || std::memcmp(eh.e_ident, ELFMAG, SELFMAG) != 0 ||
+      eh.e_ident[EI_CLASS] != ELFCLASS64 || eh.e_ident[EI_DATA] != ELFDATA2LSB || eh.e_phentsize != sizeof(Elf64_Phdr) ||
+      eh.e_phoff > size || uint64_t(eh.e_phnum) * sizeof(Elf64_Phdr) > size - eh.e_phoff)
+    return out;
+  std::vector<Elf64_Phdr> ph(eh.e_phnum);
+  if (!ph.empty() && ::pread(fd, ph.data(), ph.size() * sizeof(Elf64_Phdr), off_t(eh.e_phoff)) != ssize_t(ph.size() * sizeof(Elf64_Phdr)))
+    return out;
+  const Elf64_Phdr* dyn = nullptr;
+  for (const auto& h : ph)
+    if (h.p_type == PT_DYNAMIC) dyn = &h;
+  if (!dyn || dyn->p_offset > size || dyn->p_filesz > size - dyn->p_offset) return out;
+  std::vector<Elf64_Dyn> entries(std::min<uint64_t>(dyn->p_filesz / sizeof(Elf64_Dyn), 1 << 16));
+  if (entries.empty() || ::pread(fd, entries.data(), entries.size() * sizeof(Elf64_Dyn), off_t(dyn->p_offset)) !=
+                             ssize_t(entries.size() * sizeof(Elf64_Dyn)))
+    return out;
+  uint64_t strtab = 0, strsz = 0;
+  std::vector<uint64_t> names;
+  for (const auto& e : entries) {
+    if (e.d_tag == DT_NULL) break;
+    if (e.d_tag == DT_STRTAB) strtab = e.d_un.d_ptr;
+    if (e.d_tag == DT_STRSZ) strsz = e.d_un.d_val;
+    if (e.d_tag == DT_NEEDED) names.push_back(e.d_un.d_val);
+  }
+  // DT_STRTAB is an address: the file offset is that of the loadable segment that holds it.
+  uint64_t str_off = 0;
+  bool mapped = false;
+  for (const auto& h : ph)
+    if (h.p_type == PT_LOAD && strtab >= h.p_vaddr && strtab - h.p_vaddr < h.p_filesz) {
+      str_off = h.p_offset + (strtab - h.p_vaddr), mapped = true;
+      break;
+    }
+  strsz = std::min<uint64_t>(strsz, uint64_t(1) << 24);  // a real one is a few KB: no file-sized buffer
+  if (!mapped || str_off > size || strsz > size - str_off) return out;
+  std::string table(strsz, '\0');
+  if (strsz && ::pread(fd, table.data(), strsz, off_t(str_off)) != ssize_t(strsz)) return out;
+  for (uint64_t n : names)
+    if (n < table.size()) out.emplace_back(table.c_str() + n, strnlen(table.c_str() + n, table.size() - n));
+  return out;
+}
+
+// The other Sweep cores in the process: loaded objects named libsweep.so* that are not this core
+// (the object that holds registration_count()), compared by file.
+std::vector<std::string> foreign_cores() {
+  std::vector<std::string> found;
   Dl_info self{};
-  if (!dladdr(reinterpret_cast<void*>(&registration_count), &self) || !self.dli_fname) return "";
+  if (!dladdr(reinterpret_cast<void*>(&registration_count), &self) || !self.dli_fname) return found;
   std::error_code ec;
   struct Search {
     fs::path own;
-    std::string found;
-  } search{fs::canonical(self.dli_fname, ec), ""};
-  if (ec) return "";
+    std::vector<std::string>& found;
+  } search{fs::canonical(self.dli_fname, ec), found};
+  if (ec) return found;
   dl_iterate_phdr([](dl_phdr_info* info, size_t, void* data) -> int {
     auto& s = *static_cast<Search*>(data);
     if (!info->dlpi_name || fs::path(info->dlpi_name).filename().string().rfind("libsweep.so", 0) != 0) return 0;
     std::error_code e;
     const fs::path canon = fs::canonical(info->dlpi_name, e);
-    if (!e && canon == s.own) return 0;
-    s.found = info->dlpi_name;
-    return 1;
+    if (e || canon != s.own) s.found.push_back(info->dlpi_name);
+    return 0;
   }, &search);
-  return search.found;
+  return found;
 }
 
 // True in a trial child (below): a plugin its static initialisers load is opened directly there,
@@ -162,7 +216,13 @@ std::string load_in_child_problem(const std::string& path) {
     void* (*volatile open_library)(const char*, int) = &dlopen;
     int code = 3;
     try {
-      code = open_library(path.c_str(), RTLD_NOW | RTLD_LOCAL) ? 0 : 3;
+      // Closed again here: its finalisers (DT_FINI, destructors) run too, which in this process
+      // would run at exit, after the command's output is written (a damaged dynamic section can
+      // point them anywhere).
+      if (void* handle = open_library(path.c_str(), RTLD_NOW | RTLD_LOCAL)) {
+        code = 0;
+        ::dlclose(handle);
+      }
     } catch (...) {
       code = 4;
     }
@@ -186,7 +246,7 @@ std::string load_in_child_problem(const std::string& path) {
   }
   if (WIFSIGNALED(status))
     return std::string("loading it killed a trial process (") + strsignal(WTERMSIG(status)) +
-           "): a static initialiser that crashes, or a library it needs that is truncated or damaged";
+           "): a static initialiser or finaliser that crashes, or a library it needs that is truncated or damaged";
   const int code = WEXITSTATUS(status);
   if (code == 4) return "a static initialiser of it (or of a library it needs) throws an exception, tried in a trial process";
   if (code != 0 && code != 3)  // 3: dlopen refused it, which the real dlopen reports
@@ -226,6 +286,15 @@ void load_plugin(const std::string& name_or_path, const std::string& base_dir, c
   // registrations point into the library.
   if (std::string problem = elf_layout_problem(canon.string()); !problem.empty())
     throw InputError(context + ": cannot load plugin " + p.string() + ": " + problem);
+  // A plugin built for another version needs another libsweep.so (0.1's libsweep.so.0, this one's
+  // SWEEP_SONAME). Loaded, it would bind to this core's registries through the global symbol scope
+  // and pass spectra and hits through the old layout: refused by name before any of its code runs
+  // (by name, so a symlink from the old name to this core is refused too).
+  for (const std::string& lib : needed_libraries(canon.string()))
+    if (lib.rfind("libsweep.so", 0) == 0 && lib != SWEEP_SONAME)
+      throw InputError(context + ": cannot load plugin " + p.string() + ": it was built for another Sweep (it needs " + lib +
+                       "; this is Sweep " SWEEP_VERSION ", " SWEEP_SONAME "): rebuild it against this one");
+  const std::vector<std::string> cores_before = foreign_cores();
   if (std::string problem = load_in_child_problem(canon.string()); !problem.empty()) {
     loaded[canon.string()] = "cannot load plugin " + p.string() + ": " + problem;  // not tried again
     throw InputError(context + ": " + loaded[canon.string()]);
@@ -237,8 +306,12 @@ void load_plugin(const std::string& name_or_path, const std::string& base_dir, c
       if (c == '\n' || c == '\r') c = ' ';
     throw InputError(context + ": cannot load plugin " + p.string() + ": " + msg);
   }
+  // Another core that came in with a library the plugin needs (not named by the plugin itself).
+  std::string other;
+  for (const std::string& c : foreign_cores())
+    if (std::find(cores_before.begin(), cores_before.end(), c) == cores_before.end()) other = c;
   std::string error;
-  if (std::string other = foreign_core(); !other.empty())
+  if (!other.empty())
     error = "plugin " + p.string() + " was built against another Sweep core (" + other + " is loaded with it; this is Sweep " +
             SWEEP_VERSION + "): rebuild it against this one";
   else if (!registration_conflicts().empty())

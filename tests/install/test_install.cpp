@@ -8,7 +8,8 @@
 //   through --plugin, a scene's "plugins" and SWEEP_PLUGIN_PATH, passes the chi-square test of the
 //   bokeh checks, and renders; a broken plugin and a duplicate registration are one-line exit-2
 //   errors; a material plugin builds with the package's flags alone and loads, and the same one
-//   linked with another Sweep core beside it is a one-line exit-2 error.
+//   linked with another Sweep core, directly or through a library it needs, is a one-line exit-2
+//   error.
 #include <catch2/catch.hpp>
 
 #include <sys/wait.h>
@@ -220,6 +221,7 @@ sweep::MaterialRegistry::Registration reg("grey_test", [](sweep::Params&) -> std
 }  // namespace
 )";
   std::ofstream(mat + "/old_core.cpp") << "int sweep_stand_in_for_an_old_core = 1;\n";
+  std::ofstream(mat + "/middle.cpp") << "int sweep_library_between_plugin_and_old_core = 1;\n";
   std::ofstream(mat + "/CMakeLists.txt") << R"(cmake_minimum_required(VERSION 3.25)
 project(grey_material LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
@@ -231,21 +233,35 @@ set_target_properties(old_core PROPERTIES OUTPUT_NAME sweep VERSION 0.1.0 SOVERS
 add_library(grey_material_old MODULE grey.cpp)
 target_link_options(grey_material_old PRIVATE -Wl,--no-as-needed)
 target_link_libraries(grey_material_old PRIVATE old_core Sweep::core)
+add_library(middle SHARED middle.cpp)
+target_link_options(middle PRIVATE -Wl,--no-as-needed)
+target_link_libraries(middle PRIVATE old_core)
+add_library(grey_material_indirect MODULE grey.cpp)
+target_link_options(grey_material_indirect PRIVATE -Wl,--no-as-needed)
+target_link_libraries(grey_material_indirect PRIVATE middle Sweep::core)
 )";
-  auto mb = sh("cmake -S '" + mat + "' -B '" + mat + "/build' -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH='" + prefix +
-               "' && cmake --build '" + mat + "/build'");
+  // CMAKE_CXX_FLAGS empty: the package's flags alone, whatever CXXFLAGS the environment has.
+  auto mb = sh("cmake -S '" + mat + "' -B '" + mat + "/build' -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS= -DCMAKE_PREFIX_PATH='" +
+               prefix + "' && cmake --build '" + mat + "/build'");
   INFO(mb.out);
   REQUIRE(mb.code == 0);
   auto grey = sh(sweep + " psf --plugin '" + mat + "/build/libgrey_material.so' --bokeh disc --size 9 -o '" + dir + "/grey_psf.exr'");
   INFO(grey.out);
   CHECK(grey.code == 0);
-  auto old = sh(sweep + " psf --plugin '" + mat + "/build/libgrey_material_old.so' --bokeh disc --size 9 -o '" + dir + "/never.exr'");
-  INFO(old.out);
-  CHECK(old.code == 2);
-  CHECK(std::count(old.out.begin(), old.out.end(), '\n') == 1);
-  CHECK(old.out.find("was built against another Sweep core (") != std::string::npos);
-  CHECK(old.out.find("libsweep.so.0 is loaded with it") != std::string::npos);
-  CHECK_FALSE(fs::exists(dir + "/never.exr"));
+  // Named by the plugin itself: refused from its DT_NEEDED entries, before it is loaded. Through a
+  // library it needs: found loaded after dlopen.
+  for (const auto& [name, says] : std::vector<std::pair<std::string, std::string>>{
+           {"libgrey_material_old.so", "it was built for another Sweep (it needs libsweep.so.0; this is Sweep " SWEEP_VERSION},
+           {"libgrey_material_indirect.so", "was built against another Sweep core ("}}) {
+    auto old = sh(sweep + " psf --plugin '" + mat + "/build/" + name + "' --bokeh disc --size 9 -o '" + dir + "/never.exr'");
+    INFO(name << ": " << old.out);
+    CHECK(old.code == 2);
+    CHECK(std::count(old.out.begin(), old.out.end(), '\n') == 1);
+    CHECK(old.out.find(says) != std::string::npos);
+    CHECK_FALSE(fs::exists(dir + "/never.exr"));
+  }
+  auto old_in_process = [&] { load_plugin(mat + "/build/libgrey_material_old.so", "", "test"); };
+  CHECK_THROWS_WITH(old_in_process(), Catch::Contains("it needs libsweep.so.0;"));
   fs::remove_all(dir);
 }
 

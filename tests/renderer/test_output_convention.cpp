@@ -352,16 +352,21 @@ TEST_CASE("plugins whose loading kills the process (a throwing initialiser, a tr
   std::ofstream(dir + "/throws.cpp") << "#include <stdexcept>\nstruct T { T() { throw std::runtime_error(\"init\"); } } t;\n";
   std::ofstream(dir + "/dep.cpp") << "#include <vector>\nstd::vector<int> big(100000, 7);\nextern \"C\" int dep_value() { return big[5]; }\n";
   std::ofstream(dir + "/user.cpp") << "extern \"C\" int dep_value();\nstruct U { int v; U() : v(dep_value()) {} } u;\n";
+  // A finaliser that crashes ran at exit, after the command's output was written (exit 139): the
+  // trial child closes the library again, so it runs there.
+  std::ofstream(dir + "/final.cpp") << "#include <csignal>\nstruct F { ~F() { std::raise(SIGSEGV); } } f;\n";
   const std::string cd = "cd '" + dir + "' && ";
   REQUIRE(std::system((cd + "c++ -shared -fPIC -o libthrows.so throws.cpp && c++ -shared -fPIC -o libdep.so dep.cpp && "
                             "c++ -shared -fPIC -o libuser.so user.cpp -L. -ldep -Wl,-rpath,'$ORIGIN' && "
-                            "head -c 3000 libdep.so > cut && mv cut libdep.so").c_str()) == 0);
+                            "c++ -shared -fPIC -o libfinal.so final.cpp && head -c 3000 libdep.so > cut && mv cut libdep.so").c_str()) == 0);
   struct Case {
     const char* lib;
     const char* expect;
   // (Under AddressSanitizer, whose SIGBUS handler a child cannot reset, the trial child exits 1
   // after ASan's report instead of dying of the signal: refused all the same, in other words.)
-  } cases[] = {{"libthrows.so", "throws an exception"}, {"libuser.so", test::kAddressSanitizer ? "trial process" : "killed a trial process (Bus error)"}};
+  } cases[] = {{"libthrows.so", "throws an exception"},
+               {"libuser.so", test::kAddressSanitizer ? "trial process" : "killed a trial process (Bus error)"},
+               {"libfinal.so", test::kAddressSanitizer ? "trial process" : "killed a trial process (Segmentation fault)"}};
   for (const Case& c : cases) {
     auto r = run_sweep("psf --plugin " + dir + "/" + c.lib + " --size 9 -o " + dir + "/never.exr");
     INFO(c.lib << ": " << r.err);

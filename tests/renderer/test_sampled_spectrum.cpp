@@ -125,10 +125,12 @@ TEST_CASE("to_xyz equals the scalar CMF lookups summed over the wavelengths", "[
       X += x, Y += y, Z += z, aX += std::abs(x), aY += std::abs(y), aZ += std::abs(z);
     }
     const Vec3 xyz = to_xyz(L, w);
-    // Float against double, each component on its own: the quotient, the interpolation, the
-    // product and three additions each round once (~2^-24 relative a step), so 8 float ulps of
-    // the component's sum of |terms| bounds them; a wrong row, weight or lane is far outside.
-    auto close = [](double got, double want, double abs_sum) { return std::abs(got - want) <= 8 * 0x1p-24 * abs_sum; };
+    // Float against double, each component on its own. to_xyz rounds at most 9 times on a term's
+    // way (the quotient, 1 − a, (1 − a)·t0, the FMA, the product, two additions, the float norm,
+    // the last multiply) and the scalar lookups of the reference 3 times, each by 2^-24 relative at
+    // most: 16 float ulps of the component's sum of |terms| bounds it. A wrong row, weight or lane
+    // errs by a share of a term, orders of magnitude more.
+    auto close = [](double got, double want, double abs_sum) { return std::abs(got - want) <= 16 * 0x1p-24 * abs_sum; };
     CHECK(close(xyz.x, X * norm, aX * norm));
     CHECK(close(xyz.y, Y * norm, aY * norm));
     CHECK(close(xyz.z, Z * norm, aZ * norm));
