@@ -93,14 +93,15 @@ std::string elf_layout_problem(const std::string& path) {
 // Every offset and size comes from the file and is checked against its size before use.
 std::vector<std::string> needed_libraries(const std::string& path) {
   std::vector<std::string> out;
-  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: a path swapped for a FIFO since the caller's check must not block the open.
+  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) return out;
   struct Closer {
     int fd;
     ~Closer() { ::close(fd); }
   } closer{fd};
   struct stat st{};
-  if (::fstat(fd, &st) != 0) return out;
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) return out;
   const uint64_t size = uint64_t(st.st_size);
   Elf64_Ehdr eh{};
   if (::pread(fd, &eh, sizeof eh, 0) != ssize_t(sizeof eh) || std::memcmp(eh.e_ident, ELFMAG, SELFMAG) != 0 ||
@@ -130,16 +131,22 @@ std::vector<std::string> needed_libraries(const std::string& path) {
   uint64_t str_off = 0;
   bool mapped = false;
   for (const auto& h : ph)
-    if (h.p_type == PT_LOAD && strtab >= h.p_vaddr && strtab - h.p_vaddr < h.p_filesz) {
+    if (h.p_type == PT_LOAD && strtab >= h.p_vaddr && strtab - h.p_vaddr < h.p_filesz && h.p_offset <= size &&
+        strtab - h.p_vaddr <= size - h.p_offset) {
       str_off = h.p_offset + (strtab - h.p_vaddr), mapped = true;
       break;
     }
-  strsz = std::min<uint64_t>(strsz, uint64_t(1) << 24);  // a real one is a few KB: no file-sized buffer
   if (!mapped || str_off > size || strsz > size - str_off) return out;
-  std::string table(strsz, '\0');
-  if (strsz && ::pread(fd, table.data(), strsz, off_t(str_off)) != ssize_t(strsz)) return out;
-  for (uint64_t n : names)
-    if (n < table.size()) out.emplace_back(table.c_str() + n, strnlen(table.c_str() + n, table.size() - n));
+  // Each name read on its own, at most 4 KiB (a library name is far shorter), wherever it sits in
+  // the table: no buffer the size of a table the file claims.
+  for (uint64_t n : names) {
+    if (n >= strsz) continue;
+    char buf[4096];
+    const size_t want = size_t(std::min<uint64_t>(sizeof buf, strsz - n));
+    const ssize_t got = ::pread(fd, buf, want, off_t(str_off + n));
+    if (got <= 0) continue;
+    out.emplace_back(buf, strnlen(buf, size_t(got)));
+  }
   return out;
 }
 
@@ -218,7 +225,8 @@ std::string load_in_child_problem(const std::string& path) {
     try {
       // Closed again here: its finalisers (DT_FINI, destructors) run too, which in this process
       // would run at exit, after the command's output is written (a damaged dynamic section can
-      // point them anywhere).
+      // point them anywhere). Best effort: glibc keeps a library that defines a new
+      // STB_GNU_UNIQUE symbol (a template's static, with GCC) loaded, and then they do not run.
       if (void* handle = open_library(path.c_str(), RTLD_NOW | RTLD_LOCAL)) {
         code = 0;
         ::dlclose(handle);
@@ -291,7 +299,7 @@ void load_plugin(const std::string& name_or_path, const std::string& base_dir, c
   // and pass spectra and hits through the old layout: refused by name before any of its code runs
   // (by name, so a symlink from the old name to this core is refused too).
   for (const std::string& lib : needed_libraries(canon.string()))
-    if (lib.rfind("libsweep.so", 0) == 0 && lib != SWEEP_SONAME)
+    if (const std::string base = fs::path(lib).filename().string(); base.rfind("libsweep.so", 0) == 0 && base != SWEEP_SONAME)
       throw InputError(context + ": cannot load plugin " + p.string() + ": it was built for another Sweep (it needs " + lib +
                        "; this is Sweep " SWEEP_VERSION ", " SWEEP_SONAME "): rebuild it against this one");
   const std::vector<std::string> cores_before = foreign_cores();
@@ -306,14 +314,18 @@ void load_plugin(const std::string& name_or_path, const std::string& base_dir, c
       if (c == '\n' || c == '\r') c = ' ';
     throw InputError(context + ": cannot load plugin " + p.string() + ": " + msg);
   }
-  // Another core that came in with a library the plugin needs (not named by the plugin itself).
-  std::string other;
+  // Another core that came in with a library the plugin needs (not named by the plugin itself);
+  // or one an earlier, refused plugin brought (never unloaded): this plugin may reach it too.
+  std::string other, earlier;
   for (const std::string& c : foreign_cores())
-    if (std::find(cores_before.begin(), cores_before.end(), c) == cores_before.end()) other = c;
+    (std::find(cores_before.begin(), cores_before.end(), c) == cores_before.end() ? other : earlier) = c;
   std::string error;
   if (!other.empty())
     error = "plugin " + p.string() + " was built against another Sweep core (" + other + " is loaded with it; this is Sweep " +
             SWEEP_VERSION + "): rebuild it against this one";
+  else if (!earlier.empty())
+    error = "plugin " + p.string() + " not used: another Sweep core (" + earlier +
+            ") was loaded by an earlier plugin in this process; start a new process without that plugin";
   else if (!registration_conflicts().empty())
     error = "plugin " + p.string() + " registers " + registration_conflicts().front() + ", a name that already exists";
   else if (registration_count() == before)
