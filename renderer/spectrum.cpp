@@ -28,14 +28,26 @@ float table_lookup(const float* t, float lambda) {
 // every path vertex and camera sample; the scalar form, one index computation and two dependent
 // loads per wavelength, cost ~90 instructions for the four. The same operations as table_lookup,
 // lane by lane (the D65 table's 5 nm step is divided by, as there, not multiplied by its inverse).
+// Where four wavelengths fall in a table of n values at 360 nm, 360 + step, ...: the lanes inside
+// it (all bits set), each lane's index i (0 outside) and its weight a towards entry i + 1.
+struct TablePosition4 {
+  __m128 inside;
+  __m128i i;
+  __m128 a;
+};
 template <int n, int step>
-__m128 table_lookup4(const float* t, __m128 lambda) {
+TablePosition4 table_position4(__m128 lambda) {
   const __m128 f = _mm_div_ps(_mm_sub_ps(lambda, _mm_set1_ps(kLambdaMin)), _mm_set1_ps(float(step)));
   // NaN compares false: such a wavelength is outside, as in the scalar form.
   const __m128 inside = _mm_and_ps(_mm_cmp_ps(f, _mm_setzero_ps(), _CMP_GE_OQ), _mm_cmp_ps(f, _mm_set1_ps(float(n - 1)), _CMP_LE_OQ));
-  const __m128 fc = _mm_and_ps(inside, f);  // 0 outside, so the gathers stay in the table
+  const __m128 fc = _mm_and_ps(inside, f);  // 0 outside, so the reads stay in the table
   const __m128i i = _mm_min_epi32(_mm_cvttps_epi32(fc), _mm_set1_epi32(n - 2));
-  const __m128 a = _mm_sub_ps(fc, _mm_cvtepi32_ps(i));
+  return {inside, i, _mm_sub_ps(fc, _mm_cvtepi32_ps(i))};
+}
+
+template <int n, int step>
+__m128 table_lookup4(const float* t, __m128 lambda) {
+  const auto [inside, i, a] = table_position4<n, step>(lambda);
   const __m128 t0 = _mm_i32gather_ps(t, i, 4), t1 = _mm_i32gather_ps(t + 1, i, 4);
   const __m128 v = _mm_add_ps(_mm_mul_ps(_mm_sub_ps(_mm_set1_ps(1.f), a), t0), _mm_mul_ps(a, t1));
   return _mm_and_ps(inside, v);
@@ -274,13 +286,11 @@ Vec3 to_xyz(const SampledSpectrum& L, const SampledWavelengths& w) {
   const __m128 lambda = _mm_loadu_ps(w.lambda.data()), pdf = _mm_loadu_ps(w.pdf.data());
   const __m128 live = _mm_cmp_ps(pdf, _mm_setzero_ps(), _CMP_NEQ_UQ);
   const __m128 v = _mm_and_ps(live, _mm_div_ps(L.v, pdf));
-  // table_lookup4's index and weight, then each wavelength's interpolated row {x̄, ȳ, z̄} times its
-  // value, summed in the order of a horizontal sum ((0 + 2) + (1 + 3)).
-  const __m128 f = _mm_sub_ps(lambda, _mm_set1_ps(kLambdaMin));
-  const __m128 inside = _mm_and_ps(_mm_cmp_ps(f, _mm_setzero_ps(), _CMP_GE_OQ), _mm_cmp_ps(f, _mm_set1_ps(float(kCieSamples - 1)), _CMP_LE_OQ));
-  const __m128 fc = _mm_and_ps(inside, f);
-  const __m128i i = _mm_min_epi32(_mm_cvttps_epi32(fc), _mm_set1_epi32(kCieSamples - 2));
-  const __m128 a = _mm_sub_ps(fc, _mm_cvtepi32_ps(i));
+  // Each wavelength's interpolated row {x̄, ȳ, z̄} times its value, summed in the order of a
+  // horizontal sum ((0 + 2) + (1 + 3)).
+  const TablePosition4 pos = table_position4<kCieSamples, 1>(lambda);
+  const __m128 inside = pos.inside, a = pos.a;
+  const __m128i i = pos.i;
   alignas(16) int idx[4];
   _mm_store_si128(reinterpret_cast<__m128i*>(idx), i);
   auto term = [&](auto lane) {
