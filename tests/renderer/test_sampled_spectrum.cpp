@@ -5,6 +5,8 @@
 // triangle's vertices give, for a mesh built and for a transformed copy of it.
 #include <catch2/catch.hpp>
 
+#include <immintrin.h>
+
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -74,6 +76,14 @@ TEST_CASE("SampledSpectrum arithmetic on 0, -0, infinities and NaN equals the sc
 }
 
 TEST_CASE("SampledSpectrum tests see 0, -0, infinities and NaN in every lane", "[spectrum]") {
+  // Denormals as IEEE defines them: a render run earlier on this thread leaves flush-to-zero and
+  // denormals-are-zero set (the render loop sets them for Embree), under which 1e-45 is 0.
+  const unsigned csr = _mm_getcsr();
+  _mm_setcsr(csr & ~0x8040u);
+  struct Restore {
+    unsigned csr;
+    ~Restore() { _mm_setcsr(csr); }
+  } restore{csr};
   CHECK(SampledSpectrum(0.f).is_black());
   CHECK(SampledSpectrum().is_black());
   CHECK(spec(-0.f, 0.f, -0.f, 0.f).is_black());
